@@ -76,12 +76,34 @@ fn eigen_schur(b: Bencher) {
     b.bench(|| eigen::schur_eigenvalues(black_box(&m)));
 }
 
-/// Write-only cost per row (no physics): 8192 precomputed analyses collected into Arrow arrays
-/// and encoded to Parquet (zstd 1, byte-stream-split) in memory, default column set.
+/// Collection cost per row alone: 8192 precomputed analyses pushed into Arrow arrays (no
+/// Parquet encoding).
 #[divan::bench(args = ["default", "all"])]
-fn write_rows(b: Bencher, set: &str) {
+fn collect_rows(b: Bencher, set: &str) {
     use stabsweep::study::columns::{Rows, arrow_schema, columns};
-    use stabsweep::study::runner::{evaluate, writer_props};
+    let (study, cases, values) = precomputed(set);
+    let cols = columns(&study).unwrap();
+    let schema = arrow_schema(&cols, Default::default());
+    b.counter(divan::counter::ItemsCount::new(8192usize))
+        .bench(|| {
+            let mut rows = Rows::new(&cols, schema.clone(), 2, None, 8192).unwrap();
+            for ((c, a), v) in cases.iter().zip(&values) {
+                let refs: Vec<&stabsweep::aircraft::setter::AxisValue> = v.iter().collect();
+                rows.push(*c, "ok", None, &refs, Some(a));
+            }
+            rows.finish().unwrap().num_rows()
+        });
+}
+
+type Precomputed = (
+    stabsweep::study::Study,
+    Vec<(u64, stabsweep::analysis::Analysis)>,
+    Vec<Vec<stabsweep::aircraft::setter::AxisValue>>,
+);
+
+/// 8192 analysed cases of a CG × speed grid, with their axis values.
+fn precomputed(set: &str) -> Precomputed {
+    use stabsweep::study::runner::evaluate;
     let text = format!(
         "[study]\nname = \"w\"\naircraft = \"a300.toml\"\ncolumns = \"{set}\"\n[[axis]]\npath = \"cg.x_over_mac\"\nlinspace = [0.1, 0.45, 64]\n[[axis]]\npath = \"flight.speed\"\nlinspace = [90.0, 230.0, 128]\n"
     );
@@ -91,7 +113,7 @@ fn write_rows(b: Bencher, set: &str) {
     let cases: Vec<(u64, stabsweep::analysis::Analysis)> = (0..8192)
         .map(|c| (c, evaluate(&study, &mut work, c, &mut idx).unwrap()))
         .collect();
-    let values: Vec<Vec<stabsweep::aircraft::setter::AxisValue>> = (0..8192u64)
+    let values = (0..8192u64)
         .map(|c| {
             study.indices(c, &mut idx);
             study
@@ -102,12 +124,22 @@ fn write_rows(b: Bencher, set: &str) {
                 .collect()
         })
         .collect();
+    (study, cases, values)
+}
+
+/// Write-only cost per row (no physics): 8192 precomputed analyses collected into Arrow arrays
+/// and encoded to Parquet (zstd 1, byte-stream-split) in memory, default column set.
+#[divan::bench(args = ["default", "all"])]
+fn write_rows(b: Bencher, set: &str) {
+    use stabsweep::study::columns::{Rows, arrow_schema, columns};
+    use stabsweep::study::runner::writer_props;
+    let (study, cases, values) = precomputed(set);
     let cols = columns(&study).unwrap();
     let schema = arrow_schema(&cols, Default::default());
     let props = writer_props(&cols, Vec::new(), 8192);
     b.counter(divan::counter::ItemsCount::new(8192usize))
         .bench(|| {
-            let mut rows = Rows::new(&cols, schema.clone(), 2, None, 8192);
+            let mut rows = Rows::new(&cols, schema.clone(), 2, None, 8192).unwrap();
             for ((c, a), v) in cases.iter().zip(&values) {
                 let refs: Vec<&stabsweep::aircraft::setter::AxisValue> = v.iter().collect();
                 rows.push(*c, "ok", None, &refs, Some(a));

@@ -149,6 +149,15 @@ macro_rules! component_columns {
             /// (derivative, fuselage key, wing key, fin key) of every component column.
             pub const KEYS: &'static [(&'static str, &'static str, &'static str, &'static str)] =
                 &[ $( (stringify!($d), stringify!($f), stringify!($w), stringify!($v)), )* ];
+            /// The accessor of one component column.
+            pub fn getter(key: &str) -> Option<fn(&ComponentColumns) -> f64> {
+                match key {
+                    $( stringify!($f) => Some(|c| c.$f),
+                       stringify!($w) => Some(|c| c.$w),
+                       stringify!($v) => Some(|c| c.$v), )*
+                    _ => None,
+                }
+            }
         }
     };
 }

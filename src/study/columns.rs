@@ -1,9 +1,8 @@
 //! The `results` table: its columns (name, Arrow type, unit, meaning, equation) and the row
 //! collector that turns [`Analysis`] records into Arrow arrays without going through JSON.
 //!
-//! The collector is a serde `Serializer`: the record's derived `Serialize` visits every field in
-//! a fixed order; the first row learns which column each field goes to, every later row pushes
-//! by position. So the columns are exactly the record's fields, with no second list to keep.
+//! The collector reads each written column through its typed accessor (module
+//! [`super::fields`], checked against the serialized record by a test).
 
 use super::spec::{Axis, ColumnChoice, Study};
 use crate::aircraft::setter::AxisValue;
@@ -14,7 +13,6 @@ use arrow_array::builder::{
 };
 use arrow_array::{ArrayRef, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
-use serde::ser::{self, Serialize};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -327,63 +325,111 @@ pub fn results_schema_json() -> String {
 // Row collection
 // ------------------------------------------------------------------------------------------
 
-enum Builder {
-    U64(UInt64Builder),
+/// A builder of one input-axis column.
+enum AxisBuilder {
     F64(Float64Builder),
-    U8(UInt8Builder),
-    Bool(BooleanBuilder),
     Str(StringBuilder),
 }
 
-/// Collects rows of a chunk into Arrow arrays.
-pub struct Rows {
-    builders: Vec<Builder>,
-    schema: Arc<Schema>,
-    /// Column of each serialized field position (`None`: not selected); learned on row one.
-    order: Option<Vec<Option<usize>>>,
-    /// While learning: field names and their column.
-    by_name: HashMap<String, usize>,
-    n_axes: usize,
-    /// The partition axis (not stored in the files).
-    skip_axis: Option<usize>,
+/// Where column `i` of the batch comes from.
+#[derive(Clone, Copy)]
+enum Slot {
+    CaseId,
+    Status,
+    Reason,
+    Axis(usize),
+    Num(usize),
+    Level(usize),
+    Bool(usize),
+    Text(usize),
 }
 
+/// Collects rows of a chunk into Arrow arrays: the fixed columns, the axis values, and every
+/// output column through its typed accessor ([`super::fields`]), grouped by type so that a row
+/// is one call and one push per column.
+pub struct Rows {
+    schema: Arc<Schema>,
+    case_id: UInt64Builder,
+    status: StringBuilder,
+    reason: StringBuilder,
+    /// (study axis index, builder) of every stored axis (the partition axis is not stored).
+    axes: Vec<(usize, AxisBuilder)>,
+    nums: Vec<(Num, Float64Builder)>,
+    levels: Vec<(Level, UInt8Builder)>,
+    bools: Vec<(Flag, BooleanBuilder)>,
+    texts: Vec<(Text, StringBuilder)>,
+    slots: Vec<Slot>,
+    scratch: String,
+}
+
+use super::fields::{Flag, Level, Num, Text};
+
 impl Rows {
-    /// `n_axes` axis columns follow the three leading columns; `skip_axis` is the partition
-    /// axis, whose value is not stored.
+    /// `cols` as made by [`columns`]: three leading columns, the stored axes (`n_axes` study
+    /// axes of which `skip_axis`, the partition axis, is not stored), then output columns.
+    /// Fails only for an output column without an accessor (a layout bug).
     pub fn new(
         cols: &[Column],
         schema: Arc<Schema>,
         n_axes: usize,
         skip_axis: Option<usize>,
         capacity: usize,
-    ) -> Rows {
-        let builders = cols
-            .iter()
-            .map(|c| match c.data_type {
-                DataType::UInt64 => Builder::U64(UInt64Builder::with_capacity(capacity)),
-                DataType::UInt8 => Builder::U8(UInt8Builder::with_capacity(capacity)),
-                DataType::Boolean => Builder::Bool(BooleanBuilder::with_capacity(capacity)),
-                DataType::Utf8 => {
-                    Builder::Str(StringBuilder::with_capacity(capacity, capacity * 8))
-                }
-                _ => Builder::F64(Float64Builder::with_capacity(capacity)),
-            })
-            .collect();
-        let by_name = cols
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.name.clone(), i))
-            .collect();
-        let n_axes = n_axes - usize::from(skip_axis.is_some());
-        Rows {
-            builders,
+    ) -> Result<Rows, String> {
+        let mut rows = Rows {
             schema,
-            order: None,
-            by_name,
-            n_axes,
-            skip_axis,
+            case_id: UInt64Builder::with_capacity(capacity),
+            status: StringBuilder::with_capacity(capacity, capacity * 2),
+            reason: StringBuilder::with_capacity(capacity, capacity),
+            axes: Vec::new(),
+            nums: Vec::new(),
+            levels: Vec::new(),
+            bools: Vec::new(),
+            texts: Vec::new(),
+            slots: vec![Slot::CaseId, Slot::Status, Slot::Reason],
+            scratch: String::new(),
+        };
+        let stored_axes = (0..n_axes).filter(|i| Some(*i) != skip_axis);
+        for (axis, c) in stored_axes.zip(cols.iter().skip(3)) {
+            let b = match c.data_type {
+                DataType::Utf8 => AxisBuilder::Str(StringBuilder::with_capacity(capacity, 0)),
+                _ => AxisBuilder::F64(Float64Builder::with_capacity(capacity)),
+            };
+            rows.slots.push(Slot::Axis(rows.axes.len()));
+            rows.axes.push((axis, b));
         }
+        for c in cols.iter().skip(3 + rows.axes.len()) {
+            let g = super::fields::getter(&c.name)
+                .ok_or_else(|| format!("no accessor for output column `{}`", c.name))?;
+            use super::fields::Getter;
+            let slot = match (g, &c.data_type) {
+                (Getter::Num(f), DataType::Float64) => {
+                    rows.nums.push((f, Float64Builder::with_capacity(capacity)));
+                    Slot::Num(rows.nums.len() - 1)
+                }
+                (Getter::Level(f), DataType::UInt8) => {
+                    rows.levels.push((f, UInt8Builder::with_capacity(capacity)));
+                    Slot::Level(rows.levels.len() - 1)
+                }
+                (Getter::Bool(f), DataType::Boolean) => {
+                    rows.bools
+                        .push((f, BooleanBuilder::with_capacity(capacity)));
+                    Slot::Bool(rows.bools.len() - 1)
+                }
+                (Getter::Text(f), DataType::Utf8) => {
+                    let b = StringBuilder::with_capacity(capacity, capacity * 8);
+                    rows.texts.push((f, b));
+                    Slot::Text(rows.texts.len() - 1)
+                }
+                (_, dt) => {
+                    return Err(format!(
+                        "output column `{}`: accessor does not give {dt}",
+                        c.name
+                    ));
+                }
+            };
+            rows.slots.push(slot);
+        }
+        Ok(rows)
     }
 
     /// Appends one case. `analysis` is `None` for a case whose analysis failed (outputs null).
@@ -395,71 +441,53 @@ impl Rows {
         axes: &[&AxisValue],
         analysis: Option<&Analysis>,
     ) {
-        if let Builder::U64(b) = &mut self.builders[0] {
-            b.append_value(case_id);
-        }
-        if let Builder::Str(b) = &mut self.builders[1] {
-            b.append_value(status);
-        }
-        if let Builder::Str(b) = &mut self.builders[2] {
-            b.append_option(reason);
-        }
-        let stored = axes
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| Some(*i) != self.skip_axis)
-            .map(|(_, v)| v);
-        for (i, v) in stored.enumerate() {
-            match (&mut self.builders[3 + i], v) {
-                (Builder::F64(b), AxisValue::Number(x)) => b.append_value(*x),
-                (Builder::Str(b), AxisValue::Word(w)) => b.append_value(w),
-                (Builder::F64(b), _) => b.append_null(),
-                (Builder::Str(b), _) => b.append_null(),
-                _ => {}
+        self.case_id.append_value(case_id);
+        self.status.append_value(status);
+        self.reason.append_option(reason);
+        for (axis, b) in &mut self.axes {
+            match (b, axes.get(*axis)) {
+                (AxisBuilder::F64(b), Some(AxisValue::Number(x))) => b.append_value(*x),
+                (AxisBuilder::Str(b), Some(AxisValue::Word(w))) => b.append_value(w),
+                (AxisBuilder::F64(b), _) => b.append_null(),
+                (AxisBuilder::Str(b), _) => b.append_null(),
             }
         }
-        let first = 3 + self.n_axes;
         match analysis {
             Some(a) => {
-                let learning = self.order.is_none();
-                let mut ser = RowSer {
-                    rows: self,
-                    pos: 0,
-                    learning,
-                    learned: Vec::new(),
-                    sub: 0,
-                };
-                // Serialization into builders cannot fail except by a layout bug; a failing row
-                // is then padded with nulls below so that all columns keep the same length.
-                let _ = a.serialize(&mut ser);
-                if learning {
-                    let learned = std::mem::take(&mut ser.learned);
-                    self.order = Some(learned);
+                for (f, b) in &mut self.nums {
+                    b.append_option(f(a));
+                }
+                for (f, b) in &mut self.levels {
+                    b.append_option(f(a));
+                }
+                for (f, b) in &mut self.bools {
+                    b.append_value(f(a));
+                }
+                for (f, b) in &mut self.texts {
+                    self.scratch.clear();
+                    f(a, &mut self.scratch);
+                    b.append_value(&self.scratch);
                 }
             }
             None => {
-                for b in &mut self.builders[first..] {
-                    append_null(b);
+                for (_, b) in &mut self.nums {
+                    b.append_null();
                 }
-            }
-        }
-        // Keep every column at the same length (covers unselected layouts and failures).
-        let len = match &self.builders[0] {
-            Builder::U64(b) => b.len(),
-            _ => 0,
-        };
-        for b in &mut self.builders[first..] {
-            while builder_len(b) < len {
-                append_null(b);
+                for (_, b) in &mut self.levels {
+                    b.append_null();
+                }
+                for (_, b) in &mut self.bools {
+                    b.append_null();
+                }
+                for (_, b) in &mut self.texts {
+                    b.append_null();
+                }
             }
         }
     }
 
     pub fn len(&self) -> usize {
-        match &self.builders[0] {
-            Builder::U64(b) => b.len(),
-            _ => 0,
-        }
+        self.case_id.len()
     }
 
     pub fn is_empty(&self) -> bool {
@@ -469,535 +497,24 @@ impl Rows {
     /// Finishes the collected rows into a record batch (the builders are reset).
     pub fn finish(&mut self) -> Result<RecordBatch, arrow_schema::ArrowError> {
         let arrays: Vec<ArrayRef> = self
-            .builders
-            .iter_mut()
-            .map(|b| -> ArrayRef {
-                match b {
-                    Builder::U64(x) => Arc::new(x.finish()),
-                    Builder::F64(x) => Arc::new(x.finish()),
-                    Builder::U8(x) => Arc::new(x.finish()),
-                    Builder::Bool(x) => Arc::new(x.finish()),
-                    Builder::Str(x) => Arc::new(x.finish()),
+            .slots
+            .iter()
+            .map(|slot| -> ArrayRef {
+                match *slot {
+                    Slot::CaseId => Arc::new(self.case_id.finish()),
+                    Slot::Status => Arc::new(self.status.finish()),
+                    Slot::Reason => Arc::new(self.reason.finish()),
+                    Slot::Axis(k) => match &mut self.axes[k].1 {
+                        AxisBuilder::F64(b) => Arc::new(b.finish()),
+                        AxisBuilder::Str(b) => Arc::new(b.finish()),
+                    },
+                    Slot::Num(k) => Arc::new(self.nums[k].1.finish()),
+                    Slot::Level(k) => Arc::new(self.levels[k].1.finish()),
+                    Slot::Bool(k) => Arc::new(self.bools[k].1.finish()),
+                    Slot::Text(k) => Arc::new(self.texts[k].1.finish()),
                 }
             })
             .collect();
         RecordBatch::try_new(self.schema.clone(), arrays)
     }
-}
-
-fn append_null(b: &mut Builder) {
-    match b {
-        Builder::U64(x) => x.append_null(),
-        Builder::F64(x) => x.append_null(),
-        Builder::U8(x) => x.append_null(),
-        Builder::Bool(x) => x.append_null(),
-        Builder::Str(x) => x.append_null(),
-    }
-}
-
-fn builder_len(b: &Builder) -> usize {
-    match b {
-        Builder::U64(x) => x.len(),
-        Builder::F64(x) => x.len(),
-        Builder::U8(x) => x.len(),
-        Builder::Bool(x) => x.len(),
-        Builder::Str(x) => x.len(),
-    }
-}
-
-#[derive(Debug)]
-pub struct SerError(String);
-
-impl std::fmt::Display for SerError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for SerError {}
-
-impl ser::Error for SerError {
-    fn custom<T: std::fmt::Display>(msg: T) -> Self {
-        SerError(msg.to_string())
-    }
-}
-
-/// The serializer of one row: each top-level field goes to the column learned for its position.
-struct RowSer<'a> {
-    rows: &'a mut Rows,
-    pos: usize,
-    learning: bool,
-    learned: Vec<Option<usize>>,
-    /// Element index inside a matrix or list field.
-    sub: usize,
-}
-
-impl RowSer<'_> {
-    #[inline]
-    fn target(&self) -> Option<usize> {
-        let list = if self.learning {
-            &self.learned[..]
-        } else {
-            self.rows.order.as_deref().unwrap_or(&[])
-        };
-        list.get(self.pos).copied().flatten()
-    }
-    fn push_f64(&mut self, v: Option<f64>) {
-        if let Some(i) = self.target() {
-            match &mut self.rows.builders[i + self.sub] {
-                Builder::F64(b) => b.append_option(v),
-                Builder::U8(b) => b.append_option(v.map(|x| x as u8)),
-                Builder::U64(b) => b.append_option(v.map(|x| x as u64)),
-                other => append_null(other),
-            }
-        }
-    }
-    fn push_u8(&mut self, v: u8) {
-        if let Some(i) = self.target() {
-            match &mut self.rows.builders[i] {
-                Builder::U8(b) => b.append_value(v),
-                Builder::F64(b) => b.append_value(f64::from(v)),
-                other => append_null(other),
-            }
-        }
-    }
-    fn push_bool(&mut self, v: bool) {
-        if let Some(i) = self.target() {
-            match &mut self.rows.builders[i] {
-                Builder::Bool(b) => b.append_value(v),
-                other => append_null(other),
-            }
-        }
-    }
-    fn push_str(&mut self, v: &str) {
-        if let Some(i) = self.target() {
-            match &mut self.rows.builders[i] {
-                Builder::Str(b) => b.append_value(v),
-                other => append_null(other),
-            }
-        }
-    }
-    fn push_null(&mut self) {
-        if let Some(i) = self.target() {
-            append_null(&mut self.rows.builders[i + self.sub]);
-        }
-    }
-}
-
-macro_rules! num_methods {
-    ($($m:ident: $t:ty),*) => { $( fn $m(self, v: $t) -> Result<(), SerError> { self.push_f64(Some(v as f64)); Ok(()) } )* };
-}
-
-impl<'a, 'b> ser::Serializer for &'b mut RowSer<'a> {
-    type Ok = ();
-    type Error = SerError;
-    type SerializeSeq = SeqSer<'a, 'b>;
-    type SerializeTuple = SeqSer<'a, 'b>;
-    type SerializeTupleStruct = ser::Impossible<(), SerError>;
-    type SerializeTupleVariant = ser::Impossible<(), SerError>;
-    type SerializeMap = Self;
-    type SerializeStruct = Self;
-    type SerializeStructVariant = ser::Impossible<(), SerError>;
-
-    num_methods!(serialize_f64: f64, serialize_f32: f32, serialize_i64: i64, serialize_i32: i32, serialize_i16: i16, serialize_i8: i8, serialize_u64: u64, serialize_u32: u32, serialize_u16: u16);
-    fn serialize_u8(self, v: u8) -> Result<(), SerError> {
-        self.push_u8(v);
-        Ok(())
-    }
-    fn serialize_bool(self, v: bool) -> Result<(), SerError> {
-        self.push_bool(v);
-        Ok(())
-    }
-    fn serialize_char(self, v: char) -> Result<(), SerError> {
-        self.push_str(&v.to_string());
-        Ok(())
-    }
-    fn serialize_str(self, v: &str) -> Result<(), SerError> {
-        self.push_str(v);
-        Ok(())
-    }
-    /// Formats only when the column is written.
-    fn collect_str<T: ?Sized + std::fmt::Display>(self, v: &T) -> Result<(), SerError> {
-        if self.target().is_some() {
-            self.push_str(&v.to_string());
-        }
-        Ok(())
-    }
-    fn serialize_bytes(self, _: &[u8]) -> Result<(), SerError> {
-        self.push_null();
-        Ok(())
-    }
-    fn serialize_none(self) -> Result<(), SerError> {
-        self.push_null();
-        Ok(())
-    }
-    fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> Result<(), SerError> {
-        v.serialize(self)
-    }
-    fn serialize_unit(self) -> Result<(), SerError> {
-        self.push_null();
-        Ok(())
-    }
-    fn serialize_unit_struct(self, _: &'static str) -> Result<(), SerError> {
-        self.push_null();
-        Ok(())
-    }
-    fn serialize_unit_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        variant: &'static str,
-    ) -> Result<(), SerError> {
-        self.push_str(variant);
-        Ok(())
-    }
-    fn serialize_newtype_struct<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        v: &T,
-    ) -> Result<(), SerError> {
-        v.serialize(self)
-    }
-    fn serialize_newtype_variant<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), SerError> {
-        self.push_null();
-        Ok(())
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<SeqSer<'a, 'b>, SerError> {
-        Ok(SeqSer {
-            row: self,
-            text: String::new(),
-            depth_items: 0,
-        })
-    }
-    fn serialize_tuple(self, len: usize) -> Result<SeqSer<'a, 'b>, SerError> {
-        self.serialize_seq(Some(len))
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, SerError> {
-        Err(SerError("tuple structs are not columns".into()))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, SerError> {
-        Err(SerError("tuple variants are not columns".into()))
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self, SerError> {
-        Ok(self)
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, SerError> {
-        Ok(self)
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, SerError> {
-        Err(SerError("struct variants are not columns".into()))
-    }
-}
-
-impl RowSer<'_> {
-    fn field<T: ?Sized + Serialize>(&mut self, key: &str, value: &T) -> Result<(), SerError> {
-        if self.learning {
-            // Matrices map to their first element column, everything else by name.
-            let col = match kind_of(key) {
-                OutputKind::Matrix(..) => self.rows.by_name.get(&format!("{key}_0_0")).copied(),
-                _ => self.rows.by_name.get(key).copied(),
-            };
-            self.learned.push(col);
-        } else if self.target().is_none() {
-            // Not a selected column: skip the value without visiting it.
-            self.pos += 1;
-            return Ok(());
-        }
-        self.sub = 0;
-        let r = value.serialize(&mut *self);
-        self.pos += 1;
-        r
-    }
-}
-
-impl ser::SerializeMap for &mut RowSer<'_> {
-    type Ok = ();
-    type Error = SerError;
-    fn serialize_key<T: ?Sized + Serialize>(&mut self, _: &T) -> Result<(), SerError> {
-        Err(SerError("use serialize_entry".into()))
-    }
-    fn serialize_value<T: ?Sized + Serialize>(&mut self, _: &T) -> Result<(), SerError> {
-        Err(SerError("use serialize_entry".into()))
-    }
-    fn serialize_entry<K: ?Sized + Serialize, V: ?Sized + Serialize>(
-        &mut self,
-        key: &K,
-        value: &V,
-    ) -> Result<(), SerError> {
-        let name = if self.learning {
-            key.serialize(KeyName).unwrap_or_default()
-        } else {
-            String::new()
-        };
-        self.field(&name, value)
-    }
-    fn end(self) -> Result<(), SerError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeStruct for &mut RowSer<'_> {
-    type Ok = ();
-    type Error = SerError;
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), SerError> {
-        self.field(key, value)
-    }
-    fn end(self) -> Result<(), SerError> {
-        Ok(())
-    }
-}
-
-/// A list field: numbers of a matrix go to consecutive columns; strings are joined.
-pub struct SeqSer<'a, 'b> {
-    row: &'b mut RowSer<'a>,
-    text: String,
-    depth_items: usize,
-}
-
-impl ser::SerializeSeq for SeqSer<'_, '_> {
-    type Ok = ();
-    type Error = SerError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, v: &T) -> Result<(), SerError> {
-        let Some(i) = self.row.target() else {
-            return Ok(());
-        };
-        match &self.row.rows.builders[i] {
-            Builder::Str(_) => {
-                let s = v.serialize(KeyName).unwrap_or_default();
-                if self.depth_items > 0 {
-                    self.text.push_str("; ");
-                }
-                self.text.push_str(&s);
-                self.depth_items += 1;
-                Ok(())
-            }
-            _ => {
-                // Matrix: rows are sequences themselves; leaves are numbers.
-                v.serialize(MatrixLeaf {
-                    row: &mut *self.row,
-                })
-            }
-        }
-    }
-    fn end(self) -> Result<(), SerError> {
-        if let Some(i) = self.row.target() {
-            if let Builder::Str(b) = &mut self.row.rows.builders[i] {
-                b.append_value(&self.text);
-            }
-        }
-        Ok(())
-    }
-}
-
-impl ser::SerializeTuple for SeqSer<'_, '_> {
-    type Ok = ();
-    type Error = SerError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, v: &T) -> Result<(), SerError> {
-        ser::SerializeSeq::serialize_element(self, v)
-    }
-    fn end(self) -> Result<(), SerError> {
-        ser::SerializeSeq::end(self)
-    }
-}
-
-/// Flattens a (nested) array of numbers into consecutive element columns.
-struct MatrixLeaf<'x, 'a> {
-    row: &'x mut RowSer<'a>,
-}
-
-/// The methods of a serializer that only accepts some value kinds: each listed one answers
-/// `$result` (an error, or the value as text).
-macro_rules! scalar_methods {
-    ($ok:ty, |$v:ident| $result:expr; $($name:ident: $t:ty),*) => {
-        $( fn $name(self, $v: $t) -> Result<$ok, SerError> { $result } )*
-    };
-}
-
-/// The compound methods a leaf serializer refuses.
-macro_rules! refuse_compounds {
-    ($ok:ty) => {
-        fn serialize_none(self) -> Result<$ok, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_unit(self) -> Result<$ok, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_unit_struct(self, _: &'static str) -> Result<$ok, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_unit_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            v: &'static str,
-        ) -> Result<$ok, SerError> {
-            Err(SerError(format!("variant {v}")))
-        }
-        fn serialize_some<T: ?Sized + Serialize>(self, _: &T) -> Result<$ok, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_newtype_struct<T: ?Sized + Serialize>(
-            self,
-            _: &'static str,
-            _: &T,
-        ) -> Result<$ok, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_newtype_variant<T: ?Sized + Serialize>(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: &T,
-        ) -> Result<$ok, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_tuple_struct(
-            self,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeTupleStruct, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_tuple_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeTupleVariant, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_struct(
-            self,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeStruct, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-        fn serialize_struct_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeStructVariant, SerError> {
-            Err(SerError("not a column value".into()))
-        }
-    };
-}
-
-impl<'x, 'a> ser::Serializer for MatrixLeaf<'x, 'a> {
-    type Ok = ();
-    type Error = SerError;
-    type SerializeSeq = Self;
-    type SerializeTuple = Self;
-    type SerializeTupleStruct = ser::Impossible<(), SerError>;
-    type SerializeTupleVariant = ser::Impossible<(), SerError>;
-    type SerializeMap = ser::Impossible<(), SerError>;
-    type SerializeStruct = ser::Impossible<(), SerError>;
-    type SerializeStructVariant = ser::Impossible<(), SerError>;
-    fn serialize_f64(self, v: f64) -> Result<(), SerError> {
-        self.row.push_f64(Some(v));
-        self.row.sub += 1;
-        Ok(())
-    }
-    fn serialize_f32(self, v: f32) -> Result<(), SerError> {
-        self.serialize_f64(f64::from(v))
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self, SerError> {
-        Ok(self)
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self, SerError> {
-        Ok(self)
-    }
-    scalar_methods!((), |_v| Err(SerError("a matrix holds numbers".into()));
-        serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
-        serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64, serialize_char: char,
-        serialize_str: &str, serialize_bytes: &[u8]);
-    refuse_compounds!(());
-}
-
-impl ser::SerializeSeq for MatrixLeaf<'_, '_> {
-    type Ok = ();
-    type Error = SerError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, v: &T) -> Result<(), SerError> {
-        v.serialize(MatrixLeaf {
-            row: &mut *self.row,
-        })
-    }
-    fn end(self) -> Result<(), SerError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTuple for MatrixLeaf<'_, '_> {
-    type Ok = ();
-    type Error = SerError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, v: &T) -> Result<(), SerError> {
-        v.serialize(MatrixLeaf {
-            row: &mut *self.row,
-        })
-    }
-    fn end(self) -> Result<(), SerError> {
-        Ok(())
-    }
-}
-
-/// Serializes a map key or list element to its string (names, reasons).
-struct KeyName;
-
-impl ser::Serializer for KeyName {
-    type Ok = String;
-    type Error = SerError;
-    type SerializeSeq = ser::Impossible<String, SerError>;
-    type SerializeTuple = ser::Impossible<String, SerError>;
-    type SerializeTupleStruct = ser::Impossible<String, SerError>;
-    type SerializeTupleVariant = ser::Impossible<String, SerError>;
-    type SerializeMap = ser::Impossible<String, SerError>;
-    type SerializeStruct = ser::Impossible<String, SerError>;
-    type SerializeStructVariant = ser::Impossible<String, SerError>;
-    scalar_methods!(String, |v| Ok(v.to_string());
-        serialize_str: &str, serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32,
-        serialize_i64: i64, serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64,
-        serialize_f32: f32, serialize_f64: f64, serialize_char: char);
-    fn serialize_bytes(self, _: &[u8]) -> Result<String, SerError> {
-        Ok(String::new())
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, SerError> {
-        Err(SerError("a name is not a list".into()))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, SerError> {
-        Err(SerError("a name is not a tuple".into()))
-    }
-    refuse_compounds!(String);
 }

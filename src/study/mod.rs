@@ -1,6 +1,7 @@
 //! Studies: parameter grids over an aircraft, run in parallel into Parquet tables.
 
 pub mod columns;
+pub mod fields;
 pub mod finalize;
 pub mod runner;
 pub mod spec;

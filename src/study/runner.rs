@@ -239,7 +239,8 @@ impl Part {
             sh.study.axes.len(),
             sh.study.partition_by,
             BATCH_ROWS,
-        );
+        )
+        .map_err(Error::Domain)?;
         Ok(Part {
             rows,
             writer,

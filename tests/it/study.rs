@@ -437,3 +437,90 @@ fn analyses_select_result_groups() {
         "{cols}"
     );
 }
+
+/// Every output column, read by the collector's typed accessors, equals the key of the
+/// serialized record (`analyze --json`): the accessor table is checked against the one
+/// definition of the keys and their values. Covers all three shipped aircraft at low and high
+/// speed (so that optional values are both present and null), every column of `columns = "all"`.
+#[test]
+fn collector_columns_equal_the_serialized_record() {
+    use arrow_array::{BooleanArray, UInt8Array};
+    use stabsweep::study::columns::{Rows, arrow_schema, columns};
+    let study = stabsweep::study::Study::parse(
+        "[study]\nname = \"c\"\naircraft = \"a300.toml\"\ncolumns = \"all\"\n\
+         [[axis]]\npath = \"flight.speed\"\nvalues = [60.0]\n",
+        "c.toml",
+    )
+    .unwrap();
+    let cols = columns(&study).unwrap();
+    let schema = arrow_schema(&cols, Default::default());
+    let mut analyses = Vec::new();
+    for name in ["a300.toml", "cessna172.toml", "learjet24.toml"] {
+        for speed in [45.0, 120.0, 230.0] {
+            let ac = load(&aircraft_text(name), &[&format!("flight.speed={speed}")]);
+            if let Ok(a) = stabsweep::analysis::analyze(
+                &ac,
+                stabsweep::analysis::Condition {
+                    speed,
+                    altitude: ac.flight.altitude,
+                },
+            ) {
+                analyses.push((format!("{name} at {speed} m/s"), a));
+            }
+        }
+    }
+    assert!(analyses.len() >= 6, "too few analyses: {}", analyses.len());
+    let mut rows = Rows::new(&cols, schema, 1, None, 16).unwrap();
+    let axis = stabsweep::aircraft::setter::AxisValue::Number(60.0);
+    for (i, (_, a)) in analyses.iter().enumerate() {
+        rows.push(i as u64, "ok", None, &[&axis], Some(a));
+    }
+    let batch = rows.finish().unwrap();
+    let (mut nulls, mut values) = (0, 0);
+    for (r, (what, a)) in analyses.iter().enumerate() {
+        let json = serde_json::to_value(a).unwrap();
+        for c in &cols[4..] {
+            // Matrices are `<key>_<i>_<j>` of a nested array.
+            let expected = json.get(&c.name).cloned().unwrap_or_else(|| {
+                let (key, ij) = ["a_long", "b_long", "a_lat", "b_lat"]
+                    .iter()
+                    .find_map(|k| Some((*k, c.name.strip_prefix(k)?.strip_prefix('_')?)))
+                    .unwrap_or_else(|| panic!("column {} is not a record key", c.name));
+                let (i, j) = ij.split_once('_').unwrap();
+                json[key][i.parse::<usize>().unwrap()][j.parse::<usize>().unwrap()].clone()
+            });
+            let arr = batch.column_by_name(&c.name).unwrap();
+            let got: serde_json::Value = if arr.is_null(r) {
+                nulls += 1;
+                serde_json::Value::Null
+            } else if let Some(x) = arr.as_any().downcast_ref::<Float64Array>() {
+                serde_json::json!(x.value(r))
+            } else if let Some(x) = arr.as_any().downcast_ref::<UInt8Array>() {
+                serde_json::json!(x.value(r))
+            } else if let Some(x) = arr.as_any().downcast_ref::<BooleanArray>() {
+                serde_json::json!(x.value(r))
+            } else {
+                let x = arr.as_any().downcast_ref::<StringArray>().unwrap();
+                serde_json::json!(x.value(r))
+            };
+            values += 1;
+            let expected = match expected {
+                // Lists are written as one `; `-joined text.
+                serde_json::Value::Array(items) => serde_json::json!(
+                    items
+                        .iter()
+                        .map(|s| s.as_str().unwrap().to_string())
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                ),
+                e => e,
+            };
+            assert_eq!(got, expected, "column {} of {what}", c.name);
+        }
+    }
+    assert!(cols.len() > 280, "{} columns", cols.len());
+    assert!(
+        nulls > 0 && nulls < values,
+        "{nulls} nulls of {values} values"
+    );
+}
