@@ -115,13 +115,10 @@ pub fn quartic_roots(c: &[f64; 4]) -> [C64; 4] {
     let p = c2 - 3.0 * c3 * c3 / 8.0;
     let q = c1 - c3 * c2 / 2.0 + c3 * c3 * c3 / 8.0;
     let r = c0 - c3 * c1 / 4.0 + c3 * c3 * c2 / 16.0 - 3.0 * c3.powi(4) / 256.0;
-    let scale = p
-        .abs()
-        .max(r.abs().sqrt())
-        .max(q.abs().powf(2.0 / 3.0))
-        .max(1e-300);
+    // |q|^(2/3) and scale^(3/2) without `powf` (a third of this function's time).
+    let scale = p.abs().max(r.abs().sqrt()).max((q * q).cbrt()).max(1e-300);
     let shift = |ys: [C64; 4]| ys.map(|y| y - sh);
-    if q.abs() <= 1e-14 * scale.powf(1.5) {
+    if q.abs() <= 1e-14 * scale * scale.sqrt() {
         // Biquadratic: y² = z, z² + p z + r = 0.
         let zs = quadratic(p, r);
         let mut out = [C64::new(0.0, 0.0); 4];
@@ -141,24 +138,37 @@ pub fn quartic_roots(c: &[f64; 4]) -> [C64; 4] {
     shift([y1, y2, y3, y4])
 }
 
-/// Newton steps on p(s); a complex root and its conjugate stay conjugate.
+/// Newton steps on p(s). The roots come as the two quadratic factors' pairs (0, 1) and (2, 3);
+/// of a conjugate pair only the first root is iterated and the other set to its conjugate
+/// (p has real coefficients, so its iterates would be exactly the conjugates anyway).
 fn polish(c: &[f64; 4], roots: &mut [C64; 4]) {
-    for z in roots.iter_mut() {
-        for _ in 0..2 {
-            let (p, dp) = eval(c, *z);
-            if abs(dp) < 1e-300 {
-                break;
-            }
-            let step = p / dp;
-            if !step.re.is_finite() || !step.im.is_finite() {
-                break;
-            }
-            let mut next = *z - step;
-            if z.im == 0.0 {
-                next.im = 0.0;
-            }
-            *z = next;
+    for k in [0, 2] {
+        let conjugate = roots[k].im != 0.0 && roots[k + 1] == roots[k].conj();
+        newton(c, &mut roots[k]);
+        if conjugate {
+            roots[k + 1] = roots[k].conj();
+        } else {
+            newton(c, &mut roots[k + 1]);
         }
+    }
+}
+
+/// Two Newton steps on one root; a real root stays real.
+fn newton(c: &[f64; 4], z: &mut C64) {
+    for _ in 0..2 {
+        let (p, dp) = eval(c, *z);
+        if abs(dp) < 1e-300 {
+            break;
+        }
+        let step = p / dp;
+        if !step.re.is_finite() || !step.im.is_finite() {
+            break;
+        }
+        let mut next = *z - step;
+        if z.im == 0.0 {
+            next.im = 0.0;
+        }
+        *z = next;
     }
 }
 

@@ -62,7 +62,7 @@ impl Mode {
             }
             [a, b] if a.im != 0.0 || b.im != 0.0 => {
                 let up = if a.im >= 0.0 { *a } else { *b };
-                let w0 = up.norm();
+                let w0 = abs(up);
                 let (th, td) = times(up.re);
                 Mode {
                     eig_re: up.re,
@@ -224,7 +224,7 @@ pub fn longitudinal_modes(a: &Mat4) -> Option<LongitudinalModes> {
     let floor = 1e-3 * p.iter().map(|z| abs(*z)).fold(0.0, f64::max).max(1e-9);
     let partner = partners(&p);
     let splits = [([0, 1], [2, 3]), ([0, 2], [1, 3]), ([0, 3], [1, 2])];
-    let mut options: Vec<(f64, [usize; 2], [usize; 2])> = Vec::new();
+    let mut options = Options::new();
     for (g1, g2) in splits {
         if !admissible(&partner, g1) {
             continue;
@@ -232,15 +232,12 @@ pub fn longitudinal_modes(a: &Mat4) -> Option<LongitudinalModes> {
         for (sp, ph) in [(g1, g2), (g2, g1)] {
             let c = pair_cost([p[sp[0]], p[sp[1]]], sp_a, floor)
                 + pair_cost([p[ph[0]], p[ph[1]]], ph_a, floor);
-            options.push((c, sp, ph));
+            options.push(c, sp, ph);
         }
     }
-    options.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
-    let (best, sp, ph) = *options.first()?;
-    let ambiguous = best > 1.0
-        || options
-            .get(1)
-            .is_some_and(|o| o.0 < 1.5 * best + 0.05 && o.1 != sp);
+    // Every option has its own short-period group, so the runner-up is the second cheapest.
+    let (best, sp, ph) = options.best()?;
+    let ambiguous = best > 1.0 || options.runner_up(sp).is_some_and(|c| c < 1.5 * best + 0.05);
     let mut short_period = Mode::from_poles(&[p[sp[0]], p[sp[1]]]);
     let mut phugoid = Mode::from_poles(&[p[ph[0]], p[ph[1]]]);
     short_period.ambiguous = ambiguous;
@@ -288,7 +285,7 @@ pub fn roll_spiral_approx(a: &Mat4, v0: f64) -> [C64; 2] {
     let b = -(l_p - n_p * l_beta / n_beta + g_v * l_beta / n_beta);
     let c = g_v / n_beta * (n_r * l_beta - n_beta * l_r);
     let [r1, r2] = quad(b, c);
-    if r1.norm() >= r2.norm() {
+    if abs(r1) >= abs(r2) {
         [r1, r2]
     } else {
         [r2, r1]
@@ -318,7 +315,7 @@ fn phi_over_beta(a: &Mat4, lambda: C64) -> Option<f64> {
             + x[0][2] * (x[1][0] * x[2][1] - x[1][1] * x[2][0])
     };
     let d = det3(mm);
-    if d.norm() < 1e-300 {
+    if abs(d) < 1e-300 {
         return None;
     }
     let mut m3 = mm;
@@ -326,7 +323,8 @@ fn phi_over_beta(a: &Mat4, lambda: C64) -> Option<f64> {
         m3[i][2] = rhs[i];
     }
     let phi = det3(m3) / d;
-    phi.norm().is_finite().then(|| phi.norm())
+    let n = abs(phi);
+    n.is_finite().then_some(n)
 }
 
 /// Modes of the lateral state matrix (states β, p, r, Φ).
