@@ -243,17 +243,22 @@ pub fn aerodynamics_at<const N: usize>(ac: &Aircraft, machs: [f64; N]) -> [Aero;
         tail(ht.aspect_ratio, ht.sweep_half_chord_deg),
         tail(vt.aspect_ratio, vt.sweep_half_chord_deg),
     );
-    let wing_0 = wing.lift_slope(0.0);
-    let ht_0 = ht_surface.map(|s| s.lift_slope(0.0));
-    let vt_0 = vt_surface.map(|s| s.lift_slope(0.0));
-    machs.map(|mach| {
-        let wing_slope = wing.lift_slope(mach);
+    // Each surface's slope at M = 0 and at every Mach number asked for.
+    let slopes = |s: &Surface| (s.lift_slope(0.0), s.lift_slopes(machs));
+    let (wing_0, wing_at) = slopes(&wing);
+    // Compressibility factor CLα(M)/CLα(0) of a tail (1 without an aspect ratio).
+    let factors = |s: Option<Surface>| {
+        s.map_or([1.0; N], |s| {
+            let (zero, at) = slopes(&s);
+            at.map(|x| x / zero)
+        })
+    };
+    let (ht_factor, vt_factor) = (factors(ht_surface), factors(vt_surface));
+    std::array::from_fn(|i| {
+        let mach = machs[i];
+        let wing_slope = wing_at[i];
         let wing_factor = wing_slope / wing_0;
         let cl_alpha_wf = ac.wing.cl_alpha_wf.map_or(wing_slope, |a| a * wing_factor);
-        let factor = |s: Option<Surface>, s0: Option<f64>| match (s, s0) {
-            (Some(s), Some(s0)) => s.lift_slope(mach) / s0,
-            _ => 1.0,
-        };
         let (x_ac_shift, cm0_shift) = ac.mach_effects.as_ref().map_or((0.0, 0.0), |t| t.at(mach));
         Aero {
             mach,
@@ -261,8 +266,8 @@ pub fn aerodynamics_at<const N: usize>(ac: &Aircraft, machs: [f64; N]) -> [Aero;
             cm0_wf: ac.wing.cm0_wf + cm0_shift,
             wing,
             cl_alpha_wf,
-            cl_alpha_h: ht.cl_alpha * factor(ht_surface, ht_0),
-            cy_beta_v: vt.cy_beta * factor(vt_surface, vt_0),
+            cl_alpha_h: ht.cl_alpha * ht_factor[i],
+            cy_beta_v: vt.cy_beta * vt_factor[i],
             downwash_gradient: ht
                 .downwash_gradient
                 .map_or_else(|| 2.0 * cl_alpha_wf / (PI * lam), |d| d * wing_factor),

@@ -51,11 +51,20 @@ impl Surface {
     /// at Mach, clα/β, over the thin-aerofoil value 2π/β). Unswept at M = 0 this is
     /// Helmbold's a = πΛ/(1 + √(1 + (πΛ/CLα∞)²)), the estimate used for (CLα)WF.
     pub fn lift_slope(&self, mach: f64) -> f64 {
+        let [slope] = self.lift_slopes([mach]);
+        slope
+    }
+
+    /// [`Surface::lift_slope`] at several Mach numbers (the sweep's tangent taken once).
+    pub fn lift_slopes<const N: usize>(&self, machs: [f64; N]) -> [f64; N] {
         let a = self.aspect_ratio;
         let kappa = self.section_slope / (2.0 * PI);
         let t = self.sweep_half_chord.tan();
-        let b2 = 1.0 - mach * mach;
-        2.0 * PI * a / (2.0 + (4.0 + (a / kappa).powi(2) * (b2 + t * t)).sqrt())
+        let k = (a / kappa).powi(2);
+        machs.map(|mach| {
+            let b2 = 1.0 - mach * mach;
+            2.0 * PI * a / (2.0 + (4.0 + k * (b2 + t * t)).sqrt())
+        })
     }
 
     /// Compressibility factor CLα(M)/CLα(0) of [`Surface::lift_slope`]: how a lift slope
