@@ -213,8 +213,12 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// Rows collected per Arrow batch before they are encoded: bounds memory whatever the chunk
-/// size and column count (the part file still holds one row group per chunk).
-const BATCH_ROWS: usize = 8192;
+/// size (the part file still holds one row group per chunk). About 2¹⁹ values (4 MiB of
+/// floats), at most 8,192 rows: a wide batch that outgrows the caches is slower to fill
+/// (measured with `columns = "all"`, 289 columns: 6.0 s at 8,192 rows, 5.4 s at 2,048).
+fn batch_rows(columns: usize) -> usize {
+    (524_288 / columns.max(1)).clamp(2_048, 8_192)
+}
 
 /// One open part file of a chunk (one per partition value).
 struct Part {
@@ -223,6 +227,8 @@ struct Part {
     tmp: PathBuf,
     path: PathBuf,
     written: u64,
+    /// Rows per encoded batch.
+    batch_rows: usize,
 }
 
 impl Part {
@@ -238,7 +244,7 @@ impl Part {
             sh.schema.clone(),
             sh.study.axes.len(),
             sh.study.partition_by,
-            BATCH_ROWS,
+            batch_rows(sh.cols.len()),
         )
         .map_err(Error::Domain)?;
         Ok(Part {
@@ -247,6 +253,7 @@ impl Part {
             tmp,
             path: dir.join(name),
             written: 0,
+            batch_rows: batch_rows(sh.cols.len()),
         })
     }
 
@@ -326,7 +333,7 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
                     .push(case, status, Some(&reason), &axis_values, None);
             }
         }
-        if part.rows.len() >= BATCH_ROWS {
+        if part.rows.len() >= part.batch_rows {
             part.flush()?;
         }
         if (case - first) % 4096 == 4095 {

@@ -500,9 +500,26 @@ impl<'a> CsvColumn<'a> {
     }
 }
 
+/// The text of a column's previous float: axis columns repeat their value for many rows,
+/// and copying the text is much cheaper than formatting it again.
+struct LastFloat {
+    bits: u64,
+    text: [u8; 32],
+    len: usize,
+}
+
 fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity((to - from) * cols.len() * 12);
     let (mut f, mut i) = (ryu::Buffer::new(), itoa::Buffer::new());
+    let mut last: Vec<LastFloat> = cols
+        .iter()
+        .map(|_| LastFloat {
+            // A NaN pattern no value has: the first row always formats.
+            bits: 0x7ff8_dead_beef_0001,
+            text: [0; 32],
+            len: 0,
+        })
+        .collect();
     for row in from..to {
         for (c, col) in cols.iter().enumerate() {
             if c > 0 {
@@ -511,15 +528,23 @@ fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
             match col {
                 CsvColumn::F64(a) if a.is_valid(row) => {
                     let x = a.value(row);
-                    out.extend_from_slice(if x.is_finite() {
-                        f.format_finite(x).as_bytes()
-                    } else if x.is_nan() {
-                        b"NaN"
-                    } else if x > 0.0 {
-                        b"inf"
-                    } else {
-                        b"-inf"
-                    });
+                    let memo = &mut last[c];
+                    if x.to_bits() != memo.bits {
+                        let text: &[u8] = if x.is_finite() {
+                            f.format_finite(x).as_bytes()
+                        } else if x.is_nan() {
+                            b"NaN"
+                        } else if x > 0.0 {
+                            b"inf"
+                        } else {
+                            b"-inf"
+                        };
+                        // ryu's longest output is 24 bytes.
+                        memo.len = text.len().min(32);
+                        memo.text[..memo.len].copy_from_slice(&text[..memo.len]);
+                        memo.bits = x.to_bits();
+                    }
+                    out.extend_from_slice(&memo.text[..memo.len]);
                 }
                 CsvColumn::U8(a) if a.is_valid(row) => {
                     out.extend_from_slice(i.format(a.value(row)).as_bytes())
@@ -575,7 +600,14 @@ fn arrow_type(dt: &DataType) -> Result<ArrowType> {
 
 fn to_arrow(s: &polars::prelude::Series) -> Result<ArrayRef> {
     Ok(match s.dtype() {
-        DataType::Float64 => Arc::new(s.f64().map_err(domain)?.iter().collect::<Float64Array>()),
+        DataType::Float64 => {
+            let ca = s.f64().map_err(domain)?.rechunk();
+            match ca.cont_slice() {
+                // Without nulls the values are copied as one slice.
+                Ok(values) => Arc::new(Float64Array::from(values.to_vec())),
+                Err(_) => Arc::new(ca.iter().collect::<Float64Array>()),
+            }
+        }
         DataType::Float32 => {
             let c = s.cast(&DataType::Float64).map_err(domain)?;
             Arc::new(c.f64().map_err(domain)?.iter().collect::<Float64Array>())
