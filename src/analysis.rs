@@ -561,8 +561,9 @@ pub fn analyze_with(
     };
     let sideslip = lateral::steady_sideslip(&ld, cl);
     let engines = ac.propulsion.engines.round() as u32;
+    let f_max = thrust_max(ac, rho, v);
     let engine_out = (engines >= 2 && ac.propulsion.y_engine > 0.0).then(|| {
-        let f_engine = thrust_max(ac, rho, v) / f64::from(engines);
+        let f_engine = f_max / f64::from(engines);
         lateral::engine_out(
             &ld,
             cl,
@@ -672,7 +673,6 @@ pub fn analyze_with(
     }
 
     // ---- Chapter 4: trim thrust (Eq. 2.36), linear models, modes, levels.
-    let f_max = thrust_max(ac, rho, v);
     let sigma_t = ac.propulsion.thrust_angle_deg;
     let thrust_trim = (weight * gamma0.sin() + q_bar * s * cd) / (trim.alpha + sigma_t).cos();
     let throttle_trim = if f_max > 0.0 {
