@@ -153,10 +153,17 @@ pub fn tail_sizing_partial(results: LazyFrame, spec: &TailSizingSpec) -> LazyFra
     };
     let mut aggs = tail_key_values(spec);
     aggs.extend([
-        cg().filter(col("sh_over_s").gt_eq(col("sh_over_s_control_limit")))
+        // Masked (null where the condition fails) rather than filtered: the same minimum and
+        // maximum, but polars aggregates a masked column with its fast grouped kernels
+        // instead of filtering every group (tail-sizing map of design_space 8.0 -> 6.1–7.5 s).
+        when(col("sh_over_s").gt_eq(col("sh_over_s_control_limit")))
+            .then(cg())
+            .otherwise(lit(NULL))
             .min()
             .alias("cg_forward_grid"),
-        cg().filter(col("static_margin").gt_eq(lit(spec.min_static_margin)))
+        when(col("static_margin").gt_eq(lit(spec.min_static_margin)))
+            .then(cg())
+            .otherwise(lit(NULL))
             .max()
             .alias("cg_aft_grid"),
         col("cg_forward_limit_mac")
