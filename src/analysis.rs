@@ -390,18 +390,35 @@ impl std::fmt::Display for Failure {
     }
 }
 
-/// Analyses one flight condition. Fails for a condition outside the atmosphere model or the
-/// subsonic methods' Mach range, or when the linear model is not finite.
-pub fn analyze(ac: &Aircraft, cond: Condition) -> Result<Analysis, Failure> {
-    analyze_with(ac, cond, true)
+/// The trimmed flight condition: atmosphere, Mach number, aerodynamics, the longitudinal
+/// estimates with given values in their place, and the trim (Eqs. 3.27, 4.1). The part of the
+/// analysis everything else starts from; shared by [`analyze_with`] and [`lateral_at`].
+#[derive(Debug, Clone, Copy)]
+struct Trimmed {
+    atm: atmosphere::Atmosphere,
+    rho: f64,
+    v: f64,
+    mach: f64,
+    aero: Aero,
+    /// The aerodynamics at Mach − δ and Mach + δ, δ = [`Trimmed::mach_step`], for ∂Cm/∂V
+    /// (computed with `aero`, as the planform terms are shared).
+    aero_neighbours: [Aero; 2],
+    lon: Longitudinal,
+    cl: f64,
+    mu: f64,
+    est_cl_alpha: f64,
+    d: TrimDerivatives,
+    trim: longitudinal::Trim,
 }
 
-/// As [`analyze`]; `with_warnings = false` leaves `warnings` empty (faster for large studies).
-pub fn analyze_with(
-    ac: &Aircraft,
-    cond: Condition,
-    with_warnings: bool,
-) -> Result<Analysis, Failure> {
+impl Trimmed {
+    /// Mach step of the central differences in Mach number.
+    fn mach_step(mach: f64) -> f64 {
+        1e-3_f64.min(0.5 * mach)
+    }
+}
+
+fn trimmed(ac: &Aircraft, cond: Condition) -> Result<Trimmed, Failure> {
     let atm = atmosphere::isa(cond.altitude).map_err(|message| Failure::OutOfRange {
         key: "flight.altitude",
         message,
@@ -419,10 +436,169 @@ pub fn analyze_with(
             ),
         });
     }
-    // The condition's aerodynamics and, for ∂Cm/∂V, its neighbours in Mach number.
-    let mach_step = 1e-3_f64.min(0.5 * mach);
-    let [aero, aero_below, aero_above] =
-        aerodynamics_at(ac, [mach, mach - mach_step, mach + mach_step]);
+    let step = Trimmed::mach_step(mach);
+    let [aero, below, above] = aerodynamics_at(ac, [mach, mach - step, mach + step]);
+    let (s, l_mu) = (ac.wing.area, ac.wing.mac);
+    let x_cg = ac.cg.x_over_mac;
+    let given = &ac.derivatives;
+    // Longitudinal estimates, then given values replace them.
+    let lon = longitudinal_model(ac, &aero);
+    // CL of the trimmed flight, Eq. (4.1): 2 m g cos γ0/(ρ V² S).
+    let weight = ac.mass.mass * G0;
+    let cl = longitudinal::cl_level(weight * ac.flight.climb_angle_deg.cos(), rho, v, s);
+    let mu = longitudinal::mu(ac.mass.mass, rho, s, l_mu);
+    let est_cl_alpha = lon.cl_alpha();
+    let d = TrimDerivatives {
+        cl_alpha: given.cl_alpha.unwrap_or(est_cl_alpha),
+        cm_alpha: given.cm_alpha.unwrap_or_else(|| lon.cm_alpha(x_cg)),
+        cm_0: given.cm_0.unwrap_or_else(|| lon.cm_0()),
+        cl_eta: given.cl_eta.unwrap_or_else(|| lon.cl_eta()),
+        cm_eta: given.cm_eta.unwrap_or_else(|| lon.cm_eta(x_cg)),
+        cm_q: given.cm_q.unwrap_or_else(|| lon.cm_q(x_cg)),
+        cl_q: given.cl_q.unwrap_or_else(|| lon.cl_q(x_cg)),
+    };
+    let trim = longitudinal::trim(&d, cl);
+    Ok(Trimmed {
+        atm,
+        rho,
+        v,
+        mach,
+        aero,
+        aero_neighbours: [below, above],
+        lon,
+        cl,
+        mu,
+        est_cl_alpha,
+        d,
+        trim,
+    })
+}
+
+/// The lateral derivatives of a trimmed condition: the estimates by component
+/// (Eqs. 3.66–3.104, module [`lateral`]) and the final derivatives, given values in their
+/// place, in stability axes.
+struct Lateral {
+    geo: LateralGeometry,
+    est: lateral::LateralEstimates,
+    ld: LateralDerivatives,
+}
+
+fn lateral_derivatives(ac: &Aircraft, t: &Trimmed) -> Lateral {
+    let (s, l_mu) = (ac.wing.area, ac.wing.mac);
+    let x_cg = ac.cg.x_over_mac;
+    let (fus_volume, fus_h2) = fuselage_integrals(ac);
+    let k2 = ac
+        .fuselage
+        .k2
+        .unwrap_or_else(|| lateral::munk_k2(ac.fuselage.length / ac.fuselage.max_height));
+    let vt = &ac.vertical_tail;
+    let r_v = vt.arm - (x_cg - ac.wing.x_lwf_mac) * l_mu;
+    let geo = LateralGeometry {
+        s_ref: s,
+        half_span: ac.half_span(),
+        aspect_ratio: ac.aspect_ratio(),
+        cl_alpha_section: ac.wing.section_lift_slope,
+        dihedral: ac.wing.dihedral_deg,
+        cd_p: ac.wing.cd_p,
+        cl: t.cl,
+        alpha: t.trim.alpha,
+        aileron_inner: ac.wing.aileron_inner_station,
+        aileron_outer: ac.wing.aileron_outer_station,
+        aileron_tau: ac.wing.aileron_effectiveness,
+        fuselage_volume: fus_volume,
+        fuselage_h2_integral: fus_h2,
+        k2,
+        fuselage_radius: 0.5 * ac.fuselage.max_width,
+        wing_z0_over_r: ac.wing.z0_over_r,
+        s_v: ac.sv(),
+        r_v,
+        h_v: vt.height,
+        z_v: vt.z_cp,
+        cy_beta_v: t.aero.cy_beta_v,
+        sidewash_gradient: vt.sidewash_gradient,
+        q_ratio_v: vt.dynamic_pressure_ratio,
+        rudder_tau: vt.rudder_effectiveness,
+        sidewash_per_aileron: vt.sidewash_per_aileron,
+        mach: t.mach,
+        sweep_quarter_chord: ac.wing.sweep_quarter_chord_deg,
+        sweep_half_chord: t.aero.wing.sweep_half_chord,
+        taper: ac.wing.taper_ratio,
+        x_ac_aft_of_cg: t.lon.x_lwf - x_cg,
+    };
+    let est = geo.estimates();
+    // Given derivatives replace estimates in the axes the file names; everything downstream
+    // uses stability axes (body axes at αTr + ι, cf. Eq. 4.44).
+    let axes_angle = t.trim.alpha + ac.mass.axes_angle_deg;
+    let body_axes = ac.derivative_axes == crate::aircraft::DerivativeAxes::Body;
+    let estimated = est.totals();
+    let base = if body_axes {
+        rotate_lateral_derivatives(&estimated, axes_angle, false)
+    } else {
+        estimated
+    };
+    let merged = merge_given(&ac.derivatives, &base);
+    let ld = if body_axes {
+        rotate_lateral_derivatives(&merged, axes_angle, true)
+    } else {
+        merged
+    };
+    Lateral { geo, est, ld }
+}
+
+/// The lateral results of one condition alone: the final lateral derivatives, the spiral
+/// criterion (Eq. 4.58) and the exact lateral modes (Eq. 4.50). The same functions as
+/// [`analyze`] gives these values with, without the longitudinal dynamics, forces, tail
+/// sizing and equilibria: for root finding on the stability boundaries, where only these are
+/// asked for.
+#[derive(Debug, Clone, Copy)]
+pub struct LateralPoint {
+    pub derivatives: LateralDerivatives,
+    pub spiral_criterion: f64,
+    pub modes: crate::physics::modes::LateralModes,
+}
+
+pub fn lateral_at(ac: &Aircraft, cond: Condition) -> Result<LateralPoint, Failure> {
+    let t = trimmed(ac, cond)?;
+    let ld = lateral_derivatives(ac, &t).ld;
+    let gamma0 = ac.flight.climb_angle_deg;
+    let inputs = crate::dynamic_analysis::lateral_inputs(ac, t.rho, t.v, t.trim.alpha, gamma0, ld);
+    let modes = crate::physics::modes::lateral_modes(&inputs.model().a, t.v)
+        .ok_or_else(|| Failure::Failed("linear model is not finite (check the inputs)".into()))?;
+    Ok(LateralPoint {
+        derivatives: ld,
+        spiral_criterion: lateral::spiral_criterion(&ld),
+        modes,
+    })
+}
+
+/// Analyses one flight condition. Fails for a condition outside the atmosphere model or the
+/// subsonic methods' Mach range, or when the linear model is not finite.
+pub fn analyze(ac: &Aircraft, cond: Condition) -> Result<Analysis, Failure> {
+    analyze_with(ac, cond, true)
+}
+
+/// As [`analyze`]; `with_warnings = false` leaves `warnings` empty (faster for large studies).
+pub fn analyze_with(
+    ac: &Aircraft,
+    cond: Condition,
+    with_warnings: bool,
+) -> Result<Analysis, Failure> {
+    let t = trimmed(ac, cond)?;
+    let Trimmed {
+        atm,
+        rho,
+        v,
+        mach,
+        aero,
+        aero_neighbours: [aero_below, aero_above],
+        lon,
+        cl,
+        mu,
+        est_cl_alpha,
+        d,
+        trim,
+    } = t;
+    let mach_step = Trimmed::mach_step(mach);
     let q_bar = 0.5 * rho * v * v;
     let (s, l_mu, half_span, lam) = (ac.wing.area, ac.wing.mac, ac.half_span(), ac.aspect_ratio());
     let weight = ac.mass.mass * G0;
@@ -433,24 +609,9 @@ pub fn analyze_with(
         list: Vec::new(),
     };
 
-    // ---- Longitudinal: estimates, then given values replace them.
-    let lon = longitudinal_model(ac, &aero);
+    // ---- Longitudinal (the estimates, given values and trim are in `trimmed`).
     let gamma0 = ac.flight.climb_angle_deg;
-    // CL of the trimmed flight, Eq. (4.1): 2 m g cos γ0/(ρ V² S).
-    let cl = longitudinal::cl_level(weight * gamma0.cos(), rho, v, s);
-    let mu = longitudinal::mu(ac.mass.mass, rho, s, l_mu);
-    let est_cl_alpha = lon.cl_alpha();
-    let cl_alpha = given.cl_alpha.unwrap_or(est_cl_alpha);
-    let cm_alpha = given.cm_alpha.unwrap_or_else(|| lon.cm_alpha(x_cg));
-    let d = TrimDerivatives {
-        cl_alpha,
-        cm_alpha,
-        cm_0: given.cm_0.unwrap_or_else(|| lon.cm_0()),
-        cl_eta: given.cl_eta.unwrap_or_else(|| lon.cl_eta()),
-        cm_eta: given.cm_eta.unwrap_or_else(|| lon.cm_eta(x_cg)),
-        cm_q: given.cm_q.unwrap_or_else(|| lon.cm_q(x_cg)),
-        cl_q: given.cl_q.unwrap_or_else(|| lon.cl_q(x_cg)),
-    };
+    let (cl_alpha, cm_alpha) = (d.cl_alpha, d.cm_alpha);
     // Static margin from the final derivatives, ∂Cm/∂CL = −σ (Eq. 3.18); with nothing given
     // this is Eq. (3.17) exactly. The free-elevator shift comes from the tail model (3.34).
     let static_margin = -cm_alpha / cl_alpha;
@@ -464,7 +625,6 @@ pub fn analyze_with(
 
     let polar = drag_polar(ac);
     let cd = polar.cd(cl, mach);
-    let trim = longitudinal::trim(&d, cl);
     let eta_tail_aft = longitudinal::trim_eta_tail_aft(d.cm_0, static_margin, cl, d.cm_eta);
     let stab_trim =
         longitudinal::stabilizer_trim(&d, lon.incidence, lon.cl_alpha_h, lon.v_h_np(), cl, 0.0);
@@ -503,62 +663,9 @@ pub fn analyze_with(
     let (cg_fwd, cg_aft) = sc.cg_range(sh_over_s);
 
     // ---- Lateral.
-    let (fus_volume, fus_h2) = fuselage_integrals(ac);
-    let k2 = ac
-        .fuselage
-        .k2
-        .unwrap_or_else(|| lateral::munk_k2(ac.fuselage.length / ac.fuselage.max_height));
     let vt = &ac.vertical_tail;
-    let r_v = vt.arm - (x_cg - ac.wing.x_lwf_mac) * l_mu;
-    let geo = LateralGeometry {
-        s_ref: s,
-        half_span,
-        aspect_ratio: lam,
-        cl_alpha_section: ac.wing.section_lift_slope,
-        dihedral: ac.wing.dihedral_deg,
-        cd_p: ac.wing.cd_p,
-        cl,
-        alpha: trim.alpha,
-        aileron_inner: ac.wing.aileron_inner_station,
-        aileron_outer: ac.wing.aileron_outer_station,
-        aileron_tau: ac.wing.aileron_effectiveness,
-        fuselage_volume: fus_volume,
-        fuselage_h2_integral: fus_h2,
-        k2,
-        fuselage_radius: 0.5 * ac.fuselage.max_width,
-        wing_z0_over_r: ac.wing.z0_over_r,
-        s_v: ac.sv(),
-        r_v,
-        h_v: vt.height,
-        z_v: vt.z_cp,
-        cy_beta_v: aero.cy_beta_v,
-        sidewash_gradient: vt.sidewash_gradient,
-        q_ratio_v: vt.dynamic_pressure_ratio,
-        rudder_tau: vt.rudder_effectiveness,
-        sidewash_per_aileron: vt.sidewash_per_aileron,
-        mach,
-        sweep_quarter_chord: ac.wing.sweep_quarter_chord_deg,
-        sweep_half_chord: aero.wing.sweep_half_chord,
-        taper: ac.wing.taper_ratio,
-        x_ac_aft_of_cg: lon.x_lwf - x_cg,
-    };
-    let est = geo.estimates();
-    // Given derivatives replace estimates in the axes the file names; everything downstream
-    // uses stability axes (body axes at αTr + ι, cf. Eq. 4.44).
-    let axes_angle = trim.alpha + ac.mass.axes_angle_deg;
-    let body_axes = ac.derivative_axes == crate::aircraft::DerivativeAxes::Body;
-    let estimated = est.totals();
-    let base = if body_axes {
-        rotate_lateral_derivatives(&estimated, axes_angle, false)
-    } else {
-        estimated
-    };
-    let merged = merge_given(given, &base);
-    let ld = if body_axes {
-        rotate_lateral_derivatives(&merged, axes_angle, true)
-    } else {
-        merged
-    };
+    let Lateral { geo, est, ld } = lateral_derivatives(ac, &t);
+    let k2 = geo.k2;
     let sideslip = lateral::steady_sideslip(&ld, cl);
     let engines = ac.propulsion.engines.round() as u32;
     let f_max = thrust_max(ac, rho, v);

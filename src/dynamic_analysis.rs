@@ -307,21 +307,34 @@ pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
             cd_v: b.cd_v,
             cm_v: b.cm_v,
         },
-        lat: LateralInputs {
-            rho: b.rho,
-            v0: b.v,
-            mass: ac.mass.mass,
-            s: ac.wing.area,
-            half_span: ac.half_span(),
-            inertia: lateral_inertia(ac, b.alpha_tr),
-            // Θ0 = γ0 + αTr (Eq. 4.2): Φ is the bank of the frame aligned with the zero-lift
-            // line; the inertia and body-axis derivatives are rotated by αTr + ι separately.
-            theta0: b.gamma0 + b.alpha_tr,
-            gamma0: b.gamma0,
-            d: b.lat,
-        },
+        lat: lateral_inputs(ac, b.rho, b.v, b.alpha_tr, b.gamma0, b.lat),
         category: ac.category,
         class: ac.class,
+    }
+}
+
+/// The lateral linear-model inputs (Eq. 4.50) at density `rho`, speed `v`, trim angle
+/// `alpha_tr` and climb angle `gamma0`, with the final lateral derivatives `d`.
+pub fn lateral_inputs(
+    ac: &crate::aircraft::Aircraft,
+    rho: f64,
+    v: f64,
+    alpha_tr: f64,
+    gamma0: f64,
+    d: crate::physics::lateral::LateralDerivatives,
+) -> LateralInputs {
+    LateralInputs {
+        rho,
+        v0: v,
+        mass: ac.mass.mass,
+        s: ac.wing.area,
+        half_span: ac.half_span(),
+        inertia: lateral_inertia(ac, alpha_tr),
+        // Θ0 = γ0 + αTr (Eq. 4.2): Φ is the bank of the frame aligned with the zero-lift
+        // line; the inertia and body-axis derivatives are rotated by αTr + ι separately.
+        theta0: gamma0 + alpha_tr,
+        gamma0,
+        d,
     }
 }
 

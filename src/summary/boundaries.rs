@@ -7,7 +7,7 @@
 use super::roots::brent_bracketed;
 use crate::aircraft::Aircraft;
 use crate::aircraft::setter::AxisValue;
-use crate::analysis::{Analysis, Condition, analyze_with};
+use crate::analysis::{Condition, LateralPoint, lateral_at};
 use crate::study::Study;
 
 /// Which boundary a point lies on.
@@ -26,12 +26,12 @@ impl Boundary {
             Boundary::DutchRoll => "dutch_roll",
         }
     }
-    fn value(self, a: &Analysis) -> f64 {
+    fn value(self, p: &LateralPoint) -> f64 {
         match self {
-            Boundary::Spiral => a.spiral_criterion,
+            Boundary::Spiral => p.spiral_criterion,
             // The real part −D·ω0 of the pair, as the results table gives it.
             Boundary::DutchRoll => {
-                let m = &a.dynamics.modes[2].exact;
+                let m = &p.modes.dutch_roll;
                 match (m.damping, m.omega0) {
                     (Some(d), Some(w)) => -d * w,
                     _ => f64::NAN,
@@ -89,25 +89,26 @@ pub fn line_axes(study: &Study) -> Vec<usize> {
         .collect()
 }
 
-/// Evaluates the aircraft at the axis values of `idx`, with axis `line` set to `x`, on the
-/// working copy `work` (every axis is set, so a copy serves any number of evaluations).
+/// Evaluates the lateral results of the aircraft at the axis values of `idx`, with axis `line`
+/// set to `x`, on the working copy `work` (every axis is set, so a copy serves any number of
+/// evaluations). [`lateral_at`] computes them with the functions of the full analysis that
+/// wrote the results table, so the grid ends of a bracket and the model agree exactly.
 fn evaluate_at(
     study: &Study,
     work: &mut Aircraft,
     idx: &[usize],
     line: usize,
     x: f64,
-) -> Option<Analysis> {
+) -> Option<LateralPoint> {
     study
         .apply_case(work, idx, Some((line, &AxisValue::Number(x))))
         .ok()?;
-    analyze_with(
+    lateral_at(
         work,
         Condition {
             speed: work.flight.speed,
             altitude: work.flight.altitude,
         },
-        false,
     )
     .ok()
 }
@@ -179,7 +180,7 @@ pub fn boundary_points(
                         let f = |x: f64| match evaluate_at(study, &mut work, &idx, line, x) {
                             Some(a) => {
                                 let v = boundary.value(&a);
-                                seen.push((x, v, -a.lateral.croll_beta, a.lateral.cn_beta));
+                                seen.push((x, v, -a.derivatives.croll_beta, a.derivatives.cn_beta));
                                 v
                             }
                             None => f64::NAN,
@@ -199,7 +200,7 @@ pub fn boundary_points(
                             Some(&(_, v, _, _)) if v.abs() > 1e-3 * f0.abs().max(f1.abs()) => None,
                             Some(&(_, _, mcb, cnb)) => Some((mcb, cnb)),
                             None => evaluate_at(study, &mut work, &idx, line, root)
-                                .map(|a| (-a.lateral.croll_beta, a.lateral.cn_beta)),
+                                .map(|a| (-a.derivatives.croll_beta, a.derivatives.cn_beta)),
                         };
                         if let Some((minus_croll_beta, cn_beta)) = at_root {
                             points.push(BoundaryPoint {

@@ -470,3 +470,46 @@ fn summaries_carry_units_and_do_not_depend_on_partitioning() {
     }
     assert!(files >= 6, "summary files: {files}");
 }
+
+/// The boundaries' model evaluations (`lateral_at`, the lateral part of the analysis alone)
+/// give bit for bit the values of the full analysis that wrote the results table, so a
+/// bracket's grid ends and its refinement agree: all three aircraft, several speeds,
+/// dihedrals and fin sizes, and with given lateral derivatives in place of estimates.
+#[test]
+fn lateral_evaluation_equals_the_full_analysis() {
+    use stabsweep::analysis::{Condition, analyze, lateral_at};
+    let mut checked = 0;
+    for name in ["a300.toml", "cessna172.toml", "learjet24.toml"] {
+        for speed in [50.0, 110.0, 190.0] {
+            for extra in [
+                "wing.dihedral_deg=0",
+                "wing.dihedral_deg=7",
+                "vertical_tail.volume_ratio=0.03",
+                "derivatives.cn_r=-0.12",
+                "derivatives.croll_beta=-0.08",
+            ] {
+                let ac = load(
+                    &aircraft_text(name),
+                    &[extra, "derivatives.lateral_reference=half_span"],
+                );
+                let cond = Condition {
+                    speed,
+                    altitude: ac.flight.altitude,
+                };
+                let (Ok(full), Ok(lat)) = (analyze(&ac, cond), lateral_at(&ac, cond)) else {
+                    assert!(analyze(&ac, cond).is_err() && lateral_at(&ac, cond).is_err());
+                    continue;
+                };
+                assert_eq!(full.lateral, lat.derivatives, "{name} {speed} {extra}");
+                assert_eq!(
+                    full.spiral_criterion.to_bits(),
+                    lat.spiral_criterion.to_bits()
+                );
+                assert_eq!(full.dynamics.modes[2].exact, lat.modes.dutch_roll);
+                assert_eq!(full.dynamics.modes[4].exact, lat.modes.spiral);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 30, "{checked} cases");
+}
