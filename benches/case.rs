@@ -128,30 +128,36 @@ fn precomputed(set: &str) -> Precomputed {
 }
 
 /// Write-only cost per row (no physics): 8192 precomputed analyses collected into Arrow arrays
-/// and encoded to Parquet (zstd 1, byte-stream-split) in memory, default column set.
+/// in the runner's batches and encoded to Parquet (zstd 1, byte-stream-split) in memory.
 #[divan::bench(args = ["default", "all"])]
 fn write_rows(b: Bencher, set: &str) {
     use stabsweep::study::columns::{Rows, arrow_schema, columns};
-    use stabsweep::study::runner::writer_props;
+    use stabsweep::study::runner::{batch_rows, writer_props};
     let (study, cases, values) = precomputed(set);
     let cols = columns(&study).unwrap();
     let schema = arrow_schema(&cols, Default::default());
     let props = writer_props(&cols, Vec::new(), 8192);
+    // Batches as the runner sizes them.
+    let per_batch = batch_rows(cols.len());
     b.counter(divan::counter::ItemsCount::new(8192usize))
         .bench(|| {
-            let mut rows = Rows::new(&cols, schema.clone(), 2, None, 8192).unwrap();
-            for ((c, a), v) in cases.iter().zip(&values) {
-                let refs: Vec<&stabsweep::aircraft::setter::AxisValue> = v.iter().collect();
-                rows.push(*c, "ok", None, &refs, Some(a));
-            }
-            let batch = rows.finish().unwrap();
             let mut w = parquet::arrow::ArrowWriter::try_new(
                 Vec::new(),
                 schema.clone(),
                 Some(props.clone()),
             )
             .unwrap();
-            w.write(&batch).unwrap();
+            let mut rows = Rows::new(&cols, schema.clone(), 2, None, per_batch).unwrap();
+            for ((c, a), v) in cases.iter().zip(&values) {
+                let refs: Vec<&stabsweep::aircraft::setter::AxisValue> = v.iter().collect();
+                rows.push(*c, "ok", None, &refs, Some(a));
+                if rows.len() >= per_batch {
+                    w.write(&rows.finish().unwrap()).unwrap();
+                }
+            }
+            if !rows.is_empty() {
+                w.write(&rows.finish().unwrap()).unwrap();
+            }
             w.into_inner().unwrap().len()
         });
 }

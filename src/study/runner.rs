@@ -216,7 +216,7 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// size (the part file still holds one row group per chunk). About 2¹⁹ values (4 MiB of
 /// floats), at most 8,192 rows: a wide batch that outgrows the caches is slower to fill
 /// (measured with `columns = "all"`, 289 columns: 6.0 s at 8,192 rows, 5.4 s at 2,048).
-fn batch_rows(columns: usize) -> usize {
+pub fn batch_rows(columns: usize) -> usize {
     (524_288 / columns.max(1)).clamp(2_048, 8_192)
 }
 
