@@ -546,28 +546,32 @@ fn lateral_derivatives(ac: &Aircraft, t: &Trimmed) -> Lateral {
 }
 
 /// The lateral results of one condition alone: the final lateral derivatives, the spiral
-/// criterion (Eq. 4.58) and the exact lateral modes (Eq. 4.50). The same functions as
-/// [`analyze`] gives these values with, without the longitudinal dynamics, forces, tail
-/// sizing and equilibria: for root finding on the stability boundaries, where only these are
-/// asked for.
+/// criterion (Eq. 4.58) and, on demand, the exact lateral modes (Eq. 4.50). The same functions
+/// as [`analyze`] give these values, without the longitudinal dynamics, forces, tail sizing
+/// and equilibria: for root finding on the stability boundaries, where only these are asked
+/// for.
 #[derive(Debug, Clone, Copy)]
 pub struct LateralPoint {
     pub derivatives: LateralDerivatives,
     pub spiral_criterion: f64,
-    pub modes: crate::physics::modes::LateralModes,
+    inputs: crate::physics::dynamics::LateralInputs,
+}
+
+impl LateralPoint {
+    /// The lateral modes (eigenvalues of the Eq. 4.50 matrix); `None` for a non-finite matrix.
+    pub fn modes(&self) -> Option<crate::physics::modes::LateralModes> {
+        crate::physics::modes::lateral_modes(&self.inputs.model().a, self.inputs.v0)
+    }
 }
 
 pub fn lateral_at(ac: &Aircraft, cond: Condition) -> Result<LateralPoint, Failure> {
     let t = trimmed(ac, cond)?;
     let ld = lateral_derivatives(ac, &t).ld;
     let gamma0 = ac.flight.climb_angle_deg;
-    let inputs = crate::dynamic_analysis::lateral_inputs(ac, t.rho, t.v, t.trim.alpha, gamma0, ld);
-    let modes = crate::physics::modes::lateral_modes(&inputs.model().a, t.v)
-        .ok_or_else(|| Failure::Failed("linear model is not finite (check the inputs)".into()))?;
     Ok(LateralPoint {
         derivatives: ld,
         spiral_criterion: lateral::spiral_criterion(&ld),
-        modes,
+        inputs: crate::dynamic_analysis::lateral_inputs(ac, t.rho, t.v, t.trim.alpha, gamma0, ld),
     })
 }
 

@@ -31,7 +31,10 @@ impl Boundary {
             Boundary::Spiral => p.spiral_criterion,
             // The real part −D·ω0 of the pair, as the results table gives it.
             Boundary::DutchRoll => {
-                let m = &p.modes.dutch_roll;
+                let Some(modes) = p.modes() else {
+                    return f64::NAN;
+                };
+                let m = &modes.dutch_roll;
                 match (m.damping, m.omega0) {
                     (Some(d), Some(w)) => -d * w,
                     _ => f64::NAN,
@@ -155,11 +158,13 @@ pub fn boundary_points(
                 let mut idx = vec![0usize; study.axes.len()];
                 let mut points = Vec::new();
                 for case in b * BLOCK..((b + 1) * BLOCK).min(n) {
-                    study.indices(case, &mut idx);
-                    if idx[line] + 1 >= len {
+                    // The line's index of this case (mixed radix, last axis fastest); the
+                    // other indices only where a bracket is found.
+                    if (case / stride) as usize % len + 1 >= len {
                         continue;
                     }
                     let next = case + stride;
+                    let mut indexed = false;
                     for (boundary, values) in [
                         (Boundary::Spiral, spiral),
                         (Boundary::DutchRoll, dutch_roll),
@@ -167,6 +172,10 @@ pub fn boundary_points(
                         let (f0, f1) = (values[case as usize], values[next as usize]);
                         if !(f0.is_finite() && f1.is_finite()) || f0 * f1 > 0.0 || f0 == f1 {
                             continue;
+                        }
+                        if !indexed {
+                            study.indices(case, &mut idx);
+                            indexed = true;
                         }
                         let (AxisValue::Number(x0), AxisValue::Number(x1)) = (
                             &study.axes[line].values[idx[line]],

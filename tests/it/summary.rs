@@ -505,8 +505,9 @@ fn lateral_evaluation_equals_the_full_analysis() {
                     full.spiral_criterion.to_bits(),
                     lat.spiral_criterion.to_bits()
                 );
-                assert_eq!(full.dynamics.modes[2].exact, lat.modes.dutch_roll);
-                assert_eq!(full.dynamics.modes[4].exact, lat.modes.spiral);
+                let modes = lat.modes().unwrap();
+                assert_eq!(full.dynamics.modes[2].exact, modes.dutch_roll);
+                assert_eq!(full.dynamics.modes[4].exact, modes.spiral);
                 checked += 1;
             }
         }
