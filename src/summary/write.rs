@@ -149,10 +149,25 @@ pub fn summarize(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
             written.extend(write_frame(&dir, "stabilizer_trim", &meanings, df)?);
         }
     }
-    let listed: Vec<String> = written
+    let mut listed: Vec<String> = written
         .iter()
         .map(|p| p.strip_prefix(out).unwrap_or(p).display().to_string())
         .collect();
+    // `--only` rewrites one summary: the others computed earlier stay listed while their files
+    // are there (they come from the same results).
+    if only.is_some() {
+        let earlier = manifest["summaries"]
+            .as_array()
+            .cloned()
+            .unwrap_or_default();
+        let kept: Vec<String> = earlier
+            .iter()
+            .filter_map(|v| v.as_str())
+            .filter(|p| !listed.iter().any(|l| l == p) && out.join(p).is_file())
+            .map(String::from)
+            .collect();
+        listed.splice(0..0, kept);
+    }
     manifest["summaries"] = serde_json::json!(listed);
     let mpath = out.join("manifest.json");
     let tmp = out.join(".manifest.json.tmp");

@@ -142,6 +142,33 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
         14,
         "tail sizing, stability map, HQ envelope, pole migration and events, trim curves, stabilizer trim (parquet + csv)"
     );
+    // Recomputing one summary keeps the others listed.
+    let again = stabsweep(&["summarize", out.to_str().unwrap(), "--only", "hq_envelope"]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let after: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let mut before_list: Vec<&str> = manifest["summaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    let mut after_list: Vec<&str> = after["summaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    before_list.sort_unstable();
+    after_list.sort_unstable();
+    assert_eq!(
+        before_list, after_list,
+        "--only must not drop the other summaries"
+    );
     // The stability map holds every case that did not fail.
     let points = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
         std::fs::File::open(out.join("summaries/stability_map.parquet")).unwrap(),
