@@ -510,7 +510,7 @@ struct LastFloat {
 
 fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity((to - from) * cols.len() * 12);
-    let (mut f, mut i) = (ryu::Buffer::new(), itoa::Buffer::new());
+    let (mut f, mut i) = (zmij::Buffer::new(), itoa::Buffer::new());
     let mut last: Vec<LastFloat> = cols
         .iter()
         .map(|_| LastFloat {
@@ -539,7 +539,7 @@ fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
                         } else {
                             b"-inf"
                         };
-                        // ryu's longest output is 24 bytes.
+                        // The longest shortest form is 24 bytes.
                         memo.len = text.len().min(32);
                         memo.text[..memo.len].copy_from_slice(&text[..memo.len]);
                         memo.bits = x.to_bits();
