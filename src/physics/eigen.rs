@@ -19,34 +19,31 @@ pub enum Method {
     Schur,
 }
 
-/// Coefficients (c3, c2, c1, c0) of det(sI − A) = s⁴ + c3 s³ + c2 s² + c1 s + c0,
-/// by the Faddeev–LeVerrier recursion.
+/// Coefficients (c3, c2, c1, c0) of det(sI − A) = s⁴ + c3 s³ + c2 s² + c1 s + c0, from the
+/// sums of A's principal minors: c3 = −tr A, c2 = Σ 2×2 minors, c1 = −Σ 3×3 minors,
+/// c0 = det A (about a third of the operations of the Faddeev–LeVerrier recursion's three
+/// matrix products; the 2×2 minors of rows 2–3 serve both the 3×3 minors and det A).
 pub fn char_poly(a: &[[f64; 4]; 4]) -> [f64; 4] {
-    let mul = |x: &[[f64; 4]; 4], y: &[[f64; 4]; 4]| {
-        let mut r = [[0.0; 4]; 4];
-        for i in 0..4 {
-            for j in 0..4 {
-                r[i][j] =
-                    x[i][0] * y[0][j] + x[i][1] * y[1][j] + x[i][2] * y[2][j] + x[i][3] * y[3][j];
-            }
-        }
-        r
+    // m(i, j, k, l): the 2×2 minor of rows (i, j) and columns (k, l).
+    let m = |i: usize, j: usize, k: usize, l: usize| a[i][k] * a[j][l] - a[i][l] * a[j][k];
+    let c3 = -(a[0][0] + a[1][1] + a[2][2] + a[3][3]);
+    let c2 = m(0, 1, 0, 1)
+        + m(0, 2, 0, 2)
+        + m(0, 3, 0, 3)
+        + m(1, 2, 1, 2)
+        + m(1, 3, 1, 3)
+        + m(2, 3, 2, 3);
+    // 3×3 principal minor of rows/columns (i, j, k), expanded along row i.
+    let p3 = |i: usize, j: usize, k: usize| {
+        a[i][i] * m(j, k, j, k) - a[i][j] * m(j, k, i, k) + a[i][k] * m(j, k, i, j)
     };
-    let trace = |x: &[[f64; 4]; 4]| x[0][0] + x[1][1] + x[2][2] + x[3][3];
-    let add_diag = |x: &mut [[f64; 4]; 4], c: f64| (0..4).for_each(|i| x[i][i] += c);
-    let c3 = -trace(a);
-    let mut m = *a;
-    add_diag(&mut m, c3);
-    let a2 = mul(a, &m);
-    let c2 = -trace(&a2) / 2.0;
-    let mut m = a2;
-    add_diag(&mut m, c2);
-    let a3 = mul(a, &m);
-    let c1 = -trace(&a3) / 3.0;
-    let mut m = a3;
-    add_diag(&mut m, c1);
-    let a4 = mul(a, &m);
-    let c0 = -trace(&a4) / 4.0;
+    let c1 = -(p3(0, 1, 2) + p3(0, 1, 3) + p3(0, 2, 3) + p3(1, 2, 3));
+    // det A by Laplace along rows 0–1 and 2–3 (six complementary 2×2 minors).
+    let c0 = m(0, 1, 0, 1) * m(2, 3, 2, 3) - m(0, 1, 0, 2) * m(2, 3, 1, 3)
+        + m(0, 1, 0, 3) * m(2, 3, 1, 2)
+        + m(0, 1, 1, 2) * m(2, 3, 0, 3)
+        - m(0, 1, 1, 3) * m(2, 3, 0, 2)
+        + m(0, 1, 2, 3) * m(2, 3, 0, 1);
     [c3, c2, c1, c0]
 }
 
@@ -364,5 +361,56 @@ mod tests {
             quartic > 1500,
             "the fast path should serve most matrices: {quartic}/2000"
         );
+    }
+
+    /// The principal-minor coefficients against the Faddeev–LeVerrier recursion
+    /// (cₖ from traces of A·(A^(k−1) + …)), on random matrices of flight-dynamics scale.
+    #[test]
+    fn char_poly_equals_faddeev_leverrier() {
+        let leverrier = |a: &[[f64; 4]; 4]| {
+            let mul = |x: &[[f64; 4]; 4], y: &[[f64; 4]; 4]| {
+                let mut r = [[0.0; 4]; 4];
+                for i in 0..4 {
+                    for j in 0..4 {
+                        r[i][j] = (0..4).map(|k| x[i][k] * y[k][j]).sum();
+                    }
+                }
+                r
+            };
+            let trace = |x: &[[f64; 4]; 4]| (0..4).map(|i| x[i][i]).sum::<f64>();
+            let mut m = *a;
+            let mut c = [0.0; 4];
+            for k in 1..=4 {
+                let ak = if k == 1 { *a } else { mul(a, &m) };
+                c[k - 1] = -trace(&ak) / k as f64;
+                m = ak;
+                for i in 0..4 {
+                    m[i][i] += c[k - 1];
+                }
+            }
+            c
+        };
+        let mut seed: u64 = 987;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for _ in 0..500 {
+            let mut a = [[0.0; 4]; 4];
+            for row in a.iter_mut() {
+                for x in row.iter_mut() {
+                    *x = rnd() * 10f64.powf(rnd());
+                }
+            }
+            let (got, want) = (char_poly(&a), leverrier(&a));
+            let scale: f64 = a.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
+            for (k, (g, w)) in got.iter().zip(want).enumerate() {
+                // cₖ is a sum of products of k + 1 entries.
+                let tol = 1e-12 * scale.powi(k as i32 + 1) * 24.0;
+                assert!((g - w).abs() <= tol, "c{} {g} vs {w} for {a:?}", 3 - k);
+            }
+        }
     }
 }
