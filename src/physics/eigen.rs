@@ -384,8 +384,8 @@ mod tests {
                 let ak = if k == 1 { *a } else { mul(a, &m) };
                 c[k - 1] = -trace(&ak) / k as f64;
                 m = ak;
-                for i in 0..4 {
-                    m[i][i] += c[k - 1];
+                for (i, row) in m.iter_mut().enumerate() {
+                    row[i] += c[k - 1];
                 }
             }
             c
