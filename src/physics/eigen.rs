@@ -150,7 +150,10 @@ fn polish(c: &[f64; 4], roots: &mut [C64; 4]) {
     }
 }
 
-/// Two Newton steps on one root; a real root stays real.
+/// Up to two Newton steps on one root; a real root stays real. Newton converges
+/// quadratically at a simple root, so after a step smaller than 10⁻⁸|z| the error left is of
+/// the order of 10⁻¹⁶|z| and a second step would not change the root (a multiple root, where
+/// convergence is slower, is left to the residual check of [`eigenvalues`]).
 fn newton(c: &[f64; 4], z: &mut C64) {
     for _ in 0..2 {
         let (p, dp) = eval(c, *z);
@@ -166,6 +169,9 @@ fn newton(c: &[f64; 4], z: &mut C64) {
             next.im = 0.0;
         }
         *z = next;
+        if abs(step) <= 1e-8 * abs(*z) {
+            break;
+        }
     }
 }
 
@@ -200,9 +206,11 @@ pub fn eigenvalues(a: &[[f64; 4]; 4]) -> Option<([C64; 4], Method)> {
     let c = char_poly(a);
     let mut roots = quartic_roots(&c);
     polish(&c, &mut roots);
-    let ok = roots
-        .iter()
-        .all(|z| z.re.is_finite() && z.im.is_finite() && residual(&c, *z) < 1e-11);
+    // A conjugate partner (set by `polish`) has its partner's residual: checked once.
+    let ok = roots.iter().enumerate().all(|(k, z)| {
+        let partner_checked = k % 2 == 1 && z.im != 0.0 && *z == roots[k - 1].conj();
+        z.re.is_finite() && z.im.is_finite() && (partner_checked || residual(&c, *z) < 1e-11)
+    });
     // Vieta check: the roots' sum must be the trace.
     let sum: f64 = roots.iter().map(|z| z.re).sum();
     let trace = -c[0];
