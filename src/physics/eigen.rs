@@ -58,6 +58,25 @@ fn eval(c: &[f64; 4], s: C64) -> (C64, C64) {
     (p, dp)
 }
 
+/// ∛x to a few ulp: an exponent-thirds first guess (within 4 %) and three steps of Halley's
+/// iteration y ← y (y³ + 2x)/(2y³ + x), which converges cubically (4 % → 10⁻⁴ → 10⁻¹³ → ulp). The
+/// root it serves is polished by Newton afterwards; `f64::cbrt` links to a slow software
+/// version here (3 % of a case's time in perf).
+fn cube_root(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let a = x.abs();
+    // Dividing the biased exponent (and mantissa bits) by three: the classic first guess.
+    let guess = f64::from_bits(a.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
+    let halley = |y: f64| {
+        let y3 = y * y * y;
+        // The ratio first: y·(y³ + 2x) would underflow for tiny x.
+        y * ((y3 + 2.0 * a) / (2.0 * y3 + a))
+    };
+    halley(halley(halley(guess))).copysign(x)
+}
+
 /// Largest real root of t³ + a t² + b t + c, polished by Newton.
 fn largest_real_cubic_root(a: f64, b: f64, c: f64) -> f64 {
     let p = b - a * a / 3.0;
@@ -71,7 +90,7 @@ fn largest_real_cubic_root(a: f64, b: f64, c: f64) -> f64 {
         2.0 * r * (arg.acos() / 3.0).cos() + shift
     } else {
         let sd = disc.sqrt();
-        (-q / 2.0 + sd).cbrt() + (-q / 2.0 - sd).cbrt() + shift
+        cube_root(-q / 2.0 + sd) + cube_root(-q / 2.0 - sd) + shift
     };
     for _ in 0..3 {
         let f = ((t + a) * t + b) * t + c;
@@ -369,6 +388,24 @@ mod tests {
             quartic > 1500,
             "the fast path should serve most matrices: {quartic}/2000"
         );
+    }
+
+    #[test]
+    fn cube_root_to_a_few_ulp() {
+        for k in -300..300 {
+            for m in [1.0, 1.7, 2.9, 5.3, 7.99] {
+                let x = m * 10f64.powi(k);
+                for v in [x, -x] {
+                    let (got, want) = (cube_root(v), v.cbrt());
+                    assert!(
+                        (got - want).abs() <= 4.0 * f64::EPSILON * want.abs(),
+                        "{v:e}: {got:e} vs {want:e}"
+                    );
+                }
+            }
+        }
+        assert_eq!(cube_root(0.0), 0.0);
+        assert_eq!(cube_root(27.0), 3.0);
     }
 
     /// The principal-minor coefficients against the Faddeev–LeVerrier recursion
