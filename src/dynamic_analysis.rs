@@ -482,7 +482,7 @@ impl Serialize for DynamicsColumns {
             m.serialize_entry(&mk[1], &e.eig_im)?;
             m.serialize_entry(&mk[2], &e.omega0)?;
             m.serialize_entry(&mk[3], &e.damping)?;
-            m.serialize_entry(&mk[4], &e.period)?;
+            m.serialize_entry(&mk[4], &e.period())?;
             m.serialize_entry(&mk[5], &e.time_to_half)?;
             m.serialize_entry(&mk[6], &e.time_to_double)?;
             m.serialize_entry(&mk[7], &e.time_constant)?;

@@ -24,8 +24,6 @@ pub struct Mode {
     pub omega0: Option<f64>,
     /// D = −σ/ω0 (Eq. 4.27); > 1 for two stable real poles.
     pub damping: Option<f64>,
-    /// Period 2π/ω of an oscillation [s].
-    pub period: Option<f64>,
     /// ln 2/|σ| of the least stable pole, when it decays / grows [s].
     pub time_to_half: Option<f64>,
     pub time_to_double: Option<f64>,
@@ -36,6 +34,15 @@ pub struct Mode {
 }
 
 impl Mode {
+    /// Period 2π/ω of an oscillation [s] (`None` for an aperiodic mode). A method, not a
+    /// field: it follows from ω, and without it a `Mode` is 120 bytes, which the compiler
+    /// copies inline instead of calling `memcpy` (a tenth of a case's time went into copying
+    /// modes into the result record).
+    pub fn period(&self) -> Option<f64> {
+        self.oscillatory
+            .then(|| 2.0 * std::f64::consts::PI / self.eig_im)
+    }
+
     /// From the mode's poles (one or two).
     pub fn from_poles(poles: &[C64]) -> Mode {
         let ln2 = std::f64::consts::LN_2;
@@ -70,7 +77,6 @@ impl Mode {
                     other_re: Some(up.re),
                     omega0: Some(w0),
                     damping: Some(-up.re / w0),
-                    period: Some(2.0 * std::f64::consts::PI / up.im.abs()),
                     time_to_half: th,
                     time_to_double: td,
                     oscillatory: true,

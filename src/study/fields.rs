@@ -159,7 +159,7 @@ fn mode(name: &str) -> Option<Getter> {
         "eig_im" => num(|c| Some(c.exact.eig_im)),
         "omega0" => num(|c| c.exact.omega0),
         "damping" => num(|c| c.exact.damping),
-        "period" => num(|c| c.exact.period),
+        "period" => num(|c| c.exact.period()),
         "time_to_half" => num(|c| c.exact.time_to_half),
         "time_to_double" => num(|c| c.exact.time_to_double),
         "time_constant" => num(|c| c.exact.time_constant),
