@@ -358,16 +358,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn random_matrices_match_schur() {
-        // Deterministic pseudo-random matrices of flight-dynamics scale.
-        let mut seed: u64 = 12345;
-        let mut rnd = || {
+    /// Deterministic pseudo-random numbers in [−1, 1) (a linear congruential generator).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
             seed = seed
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        }
+    }
+
+    #[test]
+    fn random_matrices_match_schur() {
+        // Deterministic pseudo-random matrices of flight-dynamics scale.
+        let mut rnd = uniform(12345);
         let mut quartic = 0;
         for _ in 0..2000 {
             let mut a = [[0.0; 4]; 4];
@@ -435,13 +439,7 @@ mod tests {
             }
             c
         };
-        let mut seed: u64 = 987;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut rnd = uniform(987);
         for _ in 0..500 {
             let mut a = [[0.0; 4]; 4];
             for row in a.iter_mut() {

@@ -151,22 +151,19 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
     );
     let after: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    let mut before_list: Vec<&str> = manifest["summaries"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_str().unwrap())
-        .collect();
-    let mut after_list: Vec<&str> = after["summaries"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_str().unwrap())
-        .collect();
-    before_list.sort_unstable();
-    after_list.sort_unstable();
+    let listed = |m: &serde_json::Value| {
+        let mut l: Vec<String> = m["summaries"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap().to_string())
+            .collect();
+        l.sort_unstable();
+        l
+    };
     assert_eq!(
-        before_list, after_list,
+        listed(&manifest),
+        listed(&after),
         "--only must not drop the other summaries"
     );
     // The stability map holds every case that did not fail.
