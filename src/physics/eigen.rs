@@ -131,10 +131,11 @@ pub fn quartic_roots(c: &[f64; 4]) -> [C64; 4] {
     let p = c2 - 3.0 * c3 * c3 / 8.0;
     let q = c1 - c3 * c2 / 2.0 + c3 * c3 * c3 / 8.0;
     let r = c0 - c3 * c1 / 4.0 + c3 * c3 * c2 / 16.0 - 3.0 * c3.powi(4) / 256.0;
-    // |q|^(2/3) and scale^(3/2) without `powf` (a third of this function's time).
-    let scale = p.abs().max(r.abs().sqrt()).max((q * q).cbrt()).max(1e-300);
+    // Biquadratic when |q| ≤ 10⁻¹⁴ s^(3/2), s = max(|p|, √|r|, |q|^(2/3)): squared, and as
+    // the |q| term can only hold for q = 0, q² ≤ 10⁻²⁸ max(|p|³, |r|^(3/2)) (no powf, no cbrt).
+    let cube = (p.abs().powi(3)).max(r.abs() * r.abs().sqrt());
     let shift = |ys: [C64; 4]| ys.map(|y| y - sh);
-    if q.abs() <= 1e-14 * scale * scale.sqrt() {
+    if q == 0.0 || q * q <= 1e-28 * cube {
         // Biquadratic: y² = z, z² + p z + r = 0.
         let zs = quadratic(p, r);
         let mut out = [C64::new(0.0, 0.0); 4];

@@ -179,6 +179,10 @@ pub fn cn_p_factor(aspect_ratio: f64, sweep_quarter_chord: f64, mach: f64, x_bar
     low_speed * mach_correction / (a / (a + 4.0))
 }
 
+/// MDD − Mcrit of Lock's law, (0.1/80)^(1/3): a constant (a `cbrt` per polar evaluation was
+/// 2 % of a case's time; the test `lock_offset_is_the_cube_root` checks the digits).
+const LOCK_MDD_OFFSET: f64 = 0.107_721_734_501_594_2;
+
 /// Drag polar with compressibility: CD = CD0 + CL²/(πΛe) + CDw(M, CL).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DragPolar {
@@ -205,7 +209,7 @@ impl DragPolar {
     /// Critical Mach number of Lock's law: Mcrit = MDD − (0.1/80)^(1/3), where the wave
     /// drag's slope ∂CDw/∂M reaches 0.1 (the Boeing definition of MDD).
     pub fn critical_mach(&self, cl: f64) -> f64 {
-        self.drag_divergence_mach(cl) - (0.1_f64 / 80.0).cbrt()
+        self.drag_divergence_mach(cl) - LOCK_MDD_OFFSET
     }
 
     /// Wave drag — Lock's fourth-power law: CDw = 20 (M − Mcrit)⁴ above Mcrit, 0 below.
@@ -391,6 +395,12 @@ mod tests {
         assert!((roll_damping_sweep_factor(1e9, 0.6) - 0.6f64.cos()).abs() < 1e-6);
         // Schrenk centroid between the elliptic 4/(3π) and the rectangle's 1/2
         assert!(lift_centroid(1.0) > 4.0 / (3.0 * PI) && lift_centroid(1.0) < 0.5);
+    }
+
+    #[test]
+    fn lock_offset_is_the_cube_root() {
+        assert!((LOCK_MDD_OFFSET - (0.1_f64 / 80.0).cbrt()).abs() <= f64::EPSILON * 0.11);
+        assert!((LOCK_MDD_OFFSET.powi(3) - 0.1 / 80.0).abs() < 1e-18);
     }
 
     #[test]
