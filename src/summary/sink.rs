@@ -14,6 +14,7 @@ use arrow_schema::{DataType as ArrowType, Field, Schema};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, ZstdLevel};
 use parquet::file::properties::{EnabledStatistics, WriterProperties};
+use parquet::schema::types::ColumnPath;
 use polars::prelude::{DataFrame, DataType};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -333,9 +334,20 @@ impl SummaryWriter {
                 self.meanings.file.iter().cloned().collect();
             file_meta.insert("stabsweep.summary".into(), self.name.clone());
             let schema = Arc::new(Schema::new_with_metadata(fields, file_meta.clone()));
-            let props = WriterProperties::builder()
-                .set_compression(Compression::ZSTD(ZstdLevel::try_new(3).map_err(domain)?))
-                .set_statistics_enabled(EnabledStatistics::Chunk)
+            // zstd level 1 and plain floats without dictionaries: a dictionary of distinct
+            // floats only costs hashing before the writer falls back to plain pages, and
+            // polars decodes byte-stream-split floats value by value, several times slower
+            // than plain ones (measured on the stability map of design_space).
+            let mut props = WriterProperties::builder()
+                .set_compression(Compression::ZSTD(ZstdLevel::try_new(1).map_err(domain)?))
+                .set_statistics_enabled(EnabledStatistics::Chunk);
+            for f in schema.fields() {
+                if f.data_type() == &ArrowType::Float64 {
+                    props = props
+                        .set_column_dictionary_enabled(ColumnPath::from(f.name().as_str()), false);
+                }
+            }
+            let props = props
                 .set_key_value_metadata(Some(
                     file_meta
                         .into_iter()
@@ -544,7 +556,11 @@ fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
                         memo.text[..memo.len].copy_from_slice(&text[..memo.len]);
                         memo.bits = x.to_bits();
                     }
-                    out.extend_from_slice(&memo.text[..memo.len]);
+                    // A copy of fixed length (inlined, no call to memcpy), then the unused
+                    // tail cut off.
+                    let at = out.len();
+                    out.extend_from_slice(&memo.text);
+                    out.truncate(at + memo.len);
                 }
                 CsvColumn::U8(a) if a.is_valid(row) => {
                     out.extend_from_slice(i.format(a.value(row)).as_bytes())
