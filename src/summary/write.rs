@@ -186,15 +186,15 @@ pub fn summarize(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
     Ok(written)
 }
 
+/// Partial tail-sizing rows held before they are merged.
+const TAIL_REDUCE_ROWS: usize = 800_000;
+
 /// The summaries computed from the results table — tail-sizing map, stability map,
 /// handling-quality envelope, stability boundaries — in one pass over the results files, file
 /// by file: each file is read once (only the columns these summaries need), its stability-map
 /// rows are appended to the output, and the grouped summaries keep only per-file partial
 /// aggregates, reduced at the end. Memory therefore stays bounded by one file and the
 /// partials, whatever the number of cases.
-/// Partial tail-sizing rows held before they are merged.
-const TAIL_REDUCE_ROWS: usize = 800_000;
-
 fn results_pass(
     out: &Path,
     study: &crate::study::Study,
@@ -308,6 +308,8 @@ fn results_pass(
         None
     };
     let (mut tail_parts, mut hq_parts) = (Vec::new(), Vec::new());
+    // Merged partials of complete CG blocks, and the lowest block of the open partials.
+    let (mut tail_done, mut tail_open_block) = (Vec::new(), None::<u64>);
     let mut tail_rows = 0usize;
     let files = tables::result_files(out, study).map_err(|source| Error::Io {
         path: out.join("results").display().to_string(),
@@ -369,6 +371,37 @@ fn results_pass(
                 let part = tables::tail_sizing_partial(df.clone().lazy(), spec)
                     .collect()
                     .map_err(domain)?;
+                // Groups of CG block B (case_id / block = B) have all their cases in that
+                // block: once a file starts in a later block than the lowest open one, the
+                // groups of the blocks before it are complete (files come in case order).
+                // Their merged rows are set aside and never regrouped again; in case order
+                // every partial row is regrouped about once instead of at every merge. (The
+                // final reduction is exact in any order.)
+                let blocks = spec.group_id.and_then(|(block, stride)| {
+                    let ids = df.column("case_id").ok()?.u64().ok()?;
+                    Some((ids.min()? / block, stride))
+                });
+                match (blocks, tail_open_block) {
+                    (Some((first, stride)), Some(lowest)) if first > lowest => {
+                        let merged = tables::tail_sizing_reduce(
+                            concat(std::mem::take(&mut tail_parts), UnionArgs::default())
+                                .map_err(domain)?,
+                            spec,
+                        )
+                        .collect()
+                        .map_err(domain)?;
+                        // tail_group = B·stride + (case_id mod stride), so B < first here.
+                        let complete = col("tail_group").lt(lit(first * stride));
+                        let split = |keep: Expr| merged.clone().lazy().filter(keep).collect();
+                        tail_done.push(split(complete.clone()).map_err(domain)?.lazy());
+                        let open = split(complete.not()).map_err(domain)?;
+                        tail_rows = open.height();
+                        tail_parts.push(open.lazy());
+                        tail_open_block = Some(first);
+                    }
+                    (Some((first, _)), None) => tail_open_block = Some(first),
+                    _ => {}
+                }
                 tail_rows += part.height();
                 tail_parts.push(part.lazy());
                 // Partials of files that share groups are merged as they grow, so that memory
@@ -404,8 +437,9 @@ fn results_pass(
         written.extend(w.finish()?);
     }
     if let (true, Some(spec)) = (do_tail, &tail_spec) {
+        tail_done.extend(tail_parts);
         let df = tables::tail_sizing_final(
-            concat(tail_parts, UnionArgs::default()).map_err(domain)?,
+            concat(tail_done, UnionArgs::default()).map_err(domain)?,
             spec,
         )
         .collect()

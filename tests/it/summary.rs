@@ -35,10 +35,12 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
     let study = dir.join("s.toml");
     std::fs::write(
         &study,
-        "[study]\nname = \"s\"\naircraft = \"aircraft/a300.toml\"\n\
+        // Speed first and small chunks: the groups of a speed (one CG block of 310 cases)
+        // end inside a part file of 1024, and complete blocks are set aside as files pass.
+        "[study]\nname = \"s\"\naircraft = \"aircraft/a300.toml\"\nchunk_size = 1024\n\
+         [[axis]]\npath = \"flight.speed\"\nlinspace = [100.0, 240.0, 8]\n\
          [[axis]]\npath = \"cg.x_over_mac\"\nlinspace = [0.0, 0.6, 31]\n\
-         [[axis]]\npath = \"horizontal_tail.volume_ratio\"\nlinspace = [0.5, 1.5, 11]\n\
-         [[axis]]\npath = \"flight.speed\"\nvalues = [100.0, 180.0]\n",
+         [[axis]]\npath = \"horizontal_tail.volume_ratio\"\nlinspace = [0.5, 1.4, 10]\n",
     )
     .unwrap();
     let out = dir.join("out");
@@ -95,7 +97,10 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
             col("cg_aft_closed"),
             col("cg_grid_spacing"),
         );
+        let points = column::<arrow_array::UInt32Array>(&b, "cg_grid_points");
         for i in 0..b.num_rows() {
+            // Every CG value of the grid counted once, whichever files its cases are in.
+            assert_eq!(points.value(i), 31, "CG points of row {i}");
             let key = (
                 (v.value(i) * 1e6).round() as i64,
                 (sh.value(i) * 1e9).round() as i64,
@@ -171,20 +176,20 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
         std::fs::File::open(out.join("summaries/stability_map.parquet")).unwrap(),
     )
     .unwrap();
-    assert_eq!(points.metadata().file_metadata().num_rows(), 31 * 11 * 2);
-    // The handling-quality envelope (speed × first axis here) holds the worst level over the
+    assert_eq!(points.metadata().file_metadata().num_rows(), 31 * 10 * 8);
+    // The handling-quality envelope (last × first axis here: HT volume × speed) holds the worst level over the
     // other axes: brute force over the rows.
     let mut worst: BTreeMap<(i64, i64), u8> = BTreeMap::new();
     for f in parquet_files(&out.join("results")) {
         for b in read_batches(&f) {
             let v = column::<Float64Array>(&b, "flight_speed");
-            let cg = column::<Float64Array>(&b, "cg_x_over_mac");
+            let vh = column::<Float64Array>(&b, "horizontal_tail_volume_ratio");
             let l = column::<arrow_array::UInt8Array>(&b, "level_overall");
             for i in 0..b.num_rows() {
                 let e = worst
                     .entry((
                         (v.value(i) * 1e6).round() as i64,
-                        (cg.value(i) * 1e9).round() as i64,
+                        (vh.value(i) * 1e9).round() as i64,
                     ))
                     .or_insert(0);
                 *e = (*e).max(l.value(i));
@@ -195,14 +200,14 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
     let mut seen = 0;
     for b in read_batches(&out.join("summaries/hq_envelope.parquet")) {
         let v = column::<Float64Array>(&b, "flight_speed");
-        let cg = column::<Float64Array>(&b, "cg_x_over_mac");
+        let vh = column::<Float64Array>(&b, "horizontal_tail_volume_ratio");
         let l = column::<arrow_array::UInt8Array>(&b, "level_overall");
         for i in 0..b.num_rows() {
             assert_eq!(
                 l.value(i),
                 worst[&(
                     (v.value(i) * 1e6).round() as i64,
-                    (cg.value(i) * 1e9).round() as i64
+                    (vh.value(i) * 1e9).round() as i64
                 )]
             );
             seen += 1;
