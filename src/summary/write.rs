@@ -361,12 +361,6 @@ fn results_pass(
                     }
                 }
             }
-            if let Some(w) = map.as_mut() {
-                let points = tables::stability_points(df.clone().lazy(), &axes)
-                    .collect()
-                    .map_err(domain)?;
-                w.write(&points)?;
-            }
             if let (true, Some(spec)) = (do_tail, &tail_spec) {
                 let part = tables::tail_sizing_partial(df.clone().lazy(), spec)
                     .collect()
@@ -428,7 +422,19 @@ fn results_pass(
             }
             Ok(())
         };
-        let (following, done) = rayon::join(|| read(i + 1), &mut step);
+        // The stability map's rows are written while the grouped summaries aggregate.
+        let map_step = || -> Result<()> {
+            if let Some(w) = map.as_mut() {
+                let points = tables::stability_points(df.clone().lazy(), &axes)
+                    .collect()
+                    .map_err(domain)?;
+                w.write(&points)?;
+            }
+            Ok(())
+        };
+        let (following, (mapped, done)) =
+            rayon::join(|| read(i + 1), || rayon::join(map_step, &mut step));
+        mapped?;
         done?;
         next = following;
     }
