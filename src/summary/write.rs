@@ -189,6 +189,14 @@ pub fn summarize(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
 /// Partial tail-sizing rows held before they are merged.
 const TAIL_REDUCE_ROWS: usize = 800_000;
 
+/// Merges (and empties) the open tail-sizing partials into one row per group.
+fn merge_tail(parts: &mut Vec<LazyFrame>, spec: &TailSizingSpec) -> Result<DataFrame> {
+    let all = concat(std::mem::take(parts), UnionArgs::default()).map_err(domain)?;
+    tables::tail_sizing_reduce(all, spec)
+        .collect()
+        .map_err(domain)
+}
+
 /// The summaries computed from the results table — tail-sizing map, stability map,
 /// handling-quality envelope, stability boundaries — in one pass over the results files, file
 /// by file: each file is read once (only the columns these summaries need), its stability-map
@@ -377,13 +385,7 @@ fn results_pass(
                 });
                 match (blocks, tail_open_block) {
                     (Some((first, stride)), Some(lowest)) if first > lowest => {
-                        let merged = tables::tail_sizing_reduce(
-                            concat(std::mem::take(&mut tail_parts), UnionArgs::default())
-                                .map_err(domain)?,
-                            spec,
-                        )
-                        .collect()
-                        .map_err(domain)?;
+                        let merged = merge_tail(&mut tail_parts, spec)?;
                         // tail_group = B·stride + (case_id mod stride), so B < first here.
                         let complete = col("tail_group").lt(lit(first * stride));
                         let split = |keep: Expr| merged.clone().lazy().filter(keep).collect();
@@ -401,13 +403,7 @@ fn results_pass(
                 // Partials of files that share groups are merged as they grow, so that memory
                 // stays near one row per group.
                 if tail_rows > TAIL_REDUCE_ROWS {
-                    let merged = tables::tail_sizing_reduce(
-                        concat(std::mem::take(&mut tail_parts), UnionArgs::default())
-                            .map_err(domain)?,
-                        spec,
-                    )
-                    .collect()
-                    .map_err(domain)?;
+                    let merged = merge_tail(&mut tail_parts, spec)?;
                     tail_rows = merged.height();
                     tail_parts.push(merged.lazy());
                 }
