@@ -121,7 +121,7 @@ const MAX_EVALS: usize = 8;
 
 /// From this evaluation on, a crossing is taken for a jump when the last two evaluations did
 /// not halve the smallest residual. On design_space this rejects the 375,000 jumps after 3–5
-/// evaluations instead of 8 (a third fewer evaluations in all) and drops 28 of 568,000
+/// evaluations instead of 8 (30 % fewer evaluations in all) and drops 28 of 568,000
 /// Dutch-roll points, each at a grid node where the criterion is near zero at the node itself.
 const STALL_EVALS: usize = 3;
 

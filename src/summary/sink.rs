@@ -336,8 +336,8 @@ impl SummaryWriter {
             let schema = Arc::new(Schema::new_with_metadata(fields, file_meta.clone()));
             // zstd level 1 and plain floats without dictionaries: a dictionary of distinct
             // floats only costs hashing before the writer falls back to plain pages, and
-            // polars decodes byte-stream-split floats value by value, several times slower
-            // than plain ones (measured on the stability map of design_space).
+            // byte-stream split (20 % smaller here) is decoded by polars value by value, the
+            // largest cost of reading the results (profile of design_space's summaries).
             let mut props = WriterProperties::builder()
                 .set_compression(Compression::ZSTD(ZstdLevel::try_new(1).map_err(domain)?))
                 .set_statistics_enabled(EnabledStatistics::Chunk);
