@@ -418,13 +418,20 @@ fn results_pass(
             }
             Ok(())
         };
-        // The stability map's rows are written while the grouped summaries aggregate.
-        let map_step = || -> Result<()> {
-            if let Some(w) = map.as_mut() {
-                let points = tables::stability_points(df.clone().lazy(), &axes)
+        // The stability map's rows are selected first (polars' threads would run the
+        // selection only after the grouped summaries' work queued before it), then written
+        // while the grouped summaries aggregate.
+        let points = match do_map {
+            true => Some(
+                tables::stability_points(df.clone().lazy(), &axes)
                     .collect()
-                    .map_err(domain)?;
-                w.write(&points)?;
+                    .map_err(domain)?,
+            ),
+            false => None,
+        };
+        let map_step = || -> Result<()> {
+            if let (Some(w), Some(points)) = (map.as_mut(), &points) {
+                w.write(points)?;
             }
             Ok(())
         };
@@ -434,10 +441,20 @@ fn results_pass(
         done?;
         next = following;
     }
-    let mut written = Vec::new();
-    if let Some(w) = map {
-        written.extend(w.finish()?);
-    }
+    // The map's last encode runs beside the boundary refinement (model evaluations on every
+    // core); the grouped summaries' final reductions come after it, when the boundaries' grid
+    // values are freed (both at once would raise the peak memory).
+    let bounds = move || -> Result<Vec<PathBuf>> {
+        if !do_bounds {
+            return Ok(Vec::new());
+        }
+        let df = boundaries_frame(study, aircraft, &spiral, &dutch)?;
+        drop((spiral, dutch));
+        write_frame(dir, "stability_boundaries", meanings, df)
+    };
+    let finish_map = || map.map_or(Ok(Vec::new()), SummaryWriter::finish);
+    let (mapped, bounds) = rayon::join(finish_map, bounds);
+    let mut written = mapped?;
     if let (true, Some(spec)) = (do_tail, &tail_spec) {
         tail_done.extend(tail_parts);
         let df = tables::tail_sizing_final(
@@ -458,10 +475,7 @@ fn results_pass(
         .map_err(domain)?;
         written.extend(write_frame(dir, "hq_envelope", meanings, df)?);
     }
-    if do_bounds {
-        let df = boundaries_frame(study, aircraft, &spiral, &dutch)?;
-        written.extend(write_frame(dir, "stability_boundaries", meanings, df)?);
-    }
+    written.extend(bounds?);
     Ok(written)
 }
 
