@@ -141,7 +141,11 @@ fn tail_key_values(spec: &TailSizingSpec) -> Vec<Expr> {
     }
 }
 
-/// The tail-sizing aggregates of part of the results (see [`tail_sizing`]).
+/// The tail-sizing partial of part of the results (see [`tail_sizing`]): every analysed case
+/// as a group of one, in the columns of the aggregates. Grouping comes later, in
+/// [`tail_sizing_reduce`]: the cases of a group are spread over many results files (one per
+/// CG value, about 1.8 per file in design_space), so grouping each file first would only
+/// group every case twice.
 pub fn tail_sizing_partial(results: LazyFrame, spec: &TailSizingSpec) -> LazyFrame {
     let cg = || col(spec.cg.as_str());
     let results = match spec.group_id {
@@ -151,34 +155,30 @@ pub fn tail_sizing_partial(results: LazyFrame, spec: &TailSizingSpec) -> LazyFra
         ),
         None => results,
     };
-    let mut aggs = tail_key_values(spec);
-    aggs.extend([
+    let mut columns = tail_keys(spec);
+    if spec.group_id.is_some() {
+        columns.extend(tail_key_columns(spec));
+    }
+    columns.extend([
         // Masked (null where the condition fails) rather than filtered: the same minimum and
         // maximum, but polars aggregates a masked column with its fast grouped kernels
         // instead of filtering every group (tail-sizing map of design_space 8.0 -> 6.1–7.5 s).
         when(col("sh_over_s").gt_eq(col("sh_over_s_control_limit")))
             .then(cg())
             .otherwise(lit(NULL))
-            .min()
             .alias("cg_forward_grid"),
         when(col("static_margin").gt_eq(lit(spec.min_static_margin)))
             .then(cg())
             .otherwise(lit(NULL))
-            .max()
             .alias("cg_aft_grid"),
-        col("cg_forward_limit_mac")
-            .first()
-            .alias("cg_forward_closed"),
-        col("cg_aft_limit_mac").first().alias("cg_aft_closed"),
-        col("sh_over_s_min").first().alias("sh_over_s_min_closed"),
-        cg().min().alias("cg_grid_min"),
-        cg().max().alias("cg_grid_max"),
-        len().alias("cg_grid_points"),
+        col("cg_forward_limit_mac").alias("cg_forward_closed"),
+        col("cg_aft_limit_mac").alias("cg_aft_closed"),
+        col("sh_over_s_min").alias("sh_over_s_min_closed"),
+        cg().alias("cg_grid_min"),
+        cg().alias("cg_grid_max"),
+        lit(1).cast(IDX_DTYPE).alias("cg_grid_points"),
     ]);
-    results
-        .filter(analysed())
-        .group_by(tail_keys(spec))
-        .agg(aggs)
+    results.filter(analysed()).select(columns)
 }
 
 /// Merges tail-sizing partials into fewer partials of the same columns (one per group).
@@ -192,7 +192,7 @@ pub fn tail_sizing_reduce(partials: LazyFrame, spec: &TailSizingSpec) -> LazyFra
         col("sh_over_s_min_closed").first(),
         col("cg_grid_min").min(),
         col("cg_grid_max").max(),
-        col("cg_grid_points").sum(),
+        col("cg_grid_points").sum().cast(IDX_DTYPE),
     ]);
     partials.group_by(tail_keys(spec)).agg(aggs)
 }
