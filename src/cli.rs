@@ -668,48 +668,40 @@ fn check_study(path: &Path) -> Result<()> {
     }
     let names: Vec<&str> = cols.iter().map(|c| c.name.as_str()).collect();
     println!("columns ({}): {}", cols.len(), names.join(", "));
-    // Measured cost per case on this machine (one thread), from the first cases of the grid.
-    let sample = st.case_count().min(400);
-    let mut work = ls.aircraft.clone();
-    let mut idx = vec![0; st.axes.len()];
-    let t0 = std::time::Instant::now();
-    let mut failed = 0;
-    for c in 0..sample {
-        if crate::study::runner::evaluate(st, &mut work, c, &mut idx).is_err() {
-            failed += 1;
-        }
-    }
-    let per_case = t0.elapsed().as_secs_f64() / sample.max(1) as f64;
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    // Measured on bench_1m (zstd 1, byte-stream-split): about 1.6 bytes per number and 1 per
-    // text value after compression on smooth grids.
-    let bytes_per_row = cols
-        .iter()
-        .map(|c| {
-            if c.data_type == arrow_schema::DataType::Utf8 {
-                1.0
-            } else {
-                1.6
-            }
-        })
-        .sum::<f64>();
-    let size = st.case_count() as f64 * bytes_per_row;
+    // Measured on this machine (one thread): blocks of consecutive cases spread over the grid,
+    // evaluated, collected and encoded as the runner does it.
+    let cost = crate::study::runner::sample_cost(st, &ls.aircraft, 8, 4096)?;
     println!(
         "chunks: {} part files of up to {} cases",
         st.chunk_count(),
         st.chunk_size
     );
+    let mib = cost.output_bytes(st) / (1024.0 * 1024.0);
     println!(
-        "estimated output: ~{:.1} MiB (about {:.0} bytes per row compressed)",
-        size / (1024.0 * 1024.0),
-        bytes_per_row
+        "estimated output: ~{} MiB ({:.0} bytes per row compressed, measured on {} cases)",
+        short_number(mib),
+        cost.bytes_per_row,
+        cost.cases
     );
     println!(
-        "estimated run time: ~{:.1} s on {threads} threads ({:.2} µs per case measured on {sample} cases; {failed} of them failed; plus writing)",
-        st.case_count() as f64 * per_case / threads as f64,
-        per_case * 1e6
+        "estimated run time: ~{} s on {} threads ({:.2} µs per case, analysis and Parquet encoding, measured on {} cases; {} of them failed; summaries come on top)",
+        short_number(cost.run_seconds(st)),
+        cost.threads,
+        cost.seconds_per_case * 1e6,
+        cost.cases,
+        cost.failed
     );
     Ok(())
+}
+
+/// An estimate with two significant digits below 10, else one decimal.
+fn short_number(x: f64) -> String {
+    if x > 0.0 && x < 10.0 {
+        let decimals = (1.0 - x.log10().floor()).clamp(1.0, 12.0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.1}")
+    }
 }
 
 /// Options of `stabsweep simulate`.

@@ -220,6 +220,155 @@ pub fn batch_rows(columns: usize) -> usize {
     (524_288 / columns.max(1)).clamp(2_048, 8_192)
 }
 
+/// Appends one evaluated case to `rows` with its status (and reason); returns the status.
+fn push_case(
+    rows: &mut Rows,
+    work: &Aircraft,
+    case: u64,
+    result: &std::result::Result<Analysis, Failure>,
+    axis_values: &[&AxisValue],
+) -> &'static str {
+    match result {
+        Ok(a) => {
+            let (status, reason) = status_of(work, a);
+            rows.push(case, status, reason.as_deref(), axis_values, Some(a));
+            status
+        }
+        Err(failure) => {
+            let status = match failure {
+                Failure::OutOfRange { .. } => "out_of_range",
+                Failure::Failed(_) => "error",
+            };
+            rows.push(case, status, Some(&failure.to_string()), axis_values, None);
+            status
+        }
+    }
+}
+
+/// What `stabsweep check` measures of a study on this machine, from blocks of consecutive
+/// cases spread over the grid, evaluated, collected and encoded as the runner does it, on
+/// every thread (into memory, not to disk).
+#[derive(Debug, Clone, Copy)]
+pub struct SampleCost {
+    /// Cases measured, and how many of them failed (`error` or `out_of_range`).
+    pub cases: u64,
+    pub failed: u64,
+    /// Threads the cases ran on.
+    pub threads: usize,
+    /// Wall seconds per case on those threads: analysis, collection into Arrow arrays and
+    /// Parquet encoding (a single thread's time per case is `threads` times this, or more).
+    pub seconds_per_case: f64,
+    /// Compressed bytes per row of the encoded row groups.
+    pub bytes_per_row: f64,
+    /// Bytes of a part file besides its row groups (magic, schema and metadata footer).
+    pub footer_bytes: u64,
+}
+
+impl SampleCost {
+    /// Estimated size of the study's results: its rows, and one footer per part file.
+    pub fn output_bytes(&self, study: &Study) -> f64 {
+        study.case_count() as f64 * self.bytes_per_row
+            + study.chunk_count() as f64 * self.footer_bytes as f64
+    }
+
+    /// Estimated run time on the measured threads, without the summaries.
+    pub fn run_seconds(&self, study: &Study) -> f64 {
+        study.case_count() as f64 * self.seconds_per_case
+    }
+}
+
+/// Measures [`SampleCost`] on `blocks` blocks of `block_len` consecutive cases (consecutive,
+/// so that the encoding compresses as it does in the run), dealt to the threads of rayon's
+/// pool, each thread writing its blocks into one in-memory part file as a chunk of the run
+/// would, after an untimed warm-up of 256 cases per thread (first calls pay for cold caches).
+pub fn sample_cost(
+    study: &Study,
+    base: &Aircraft,
+    blocks: u64,
+    block_len: u64,
+) -> Result<SampleCost> {
+    let cols = columns(study).map_err(Error::Domain)?;
+    let schema = arrow_schema(&cols, HashMap::new());
+    let props = writer_props(&cols, Vec::new(), study.chunk_size as usize);
+    let warnings = cols.iter().any(|c| c.name == "warnings");
+    let n = study.case_count();
+    let block_len = block_len.clamp(1, n.max(1));
+    let blocks = blocks.clamp(1, (n / block_len).max(1));
+    let threads = rayon::current_num_threads().clamp(1, blocks as usize);
+    let encoding =
+        |e: parquet::errors::ParquetError| Error::Domain(format!("sample encoding: {e}"));
+    // Evaluates `cases` into a fresh in-memory part file; returns the number failed, the
+    // bytes of the row groups and those of the rest of the file (header and footer).
+    let encode = |cases: &mut dyn Iterator<Item = u64>| -> Result<(u64, u64, u64)> {
+        let mut work = base.clone();
+        let mut idx = vec![0usize; study.axes.len()];
+        let mut rows = Rows::new(
+            &cols,
+            schema.clone(),
+            study.axes.len(),
+            study.partition_by,
+            batch_rows(cols.len()),
+        )
+        .map_err(Error::Domain)?;
+        let mut writer = ArrowWriter::try_new(Vec::new(), schema.clone(), Some(props.clone()))
+            .map_err(encoding)?;
+        let mut failed = 0;
+        let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
+        for case in cases {
+            let result = evaluate_with(study, &mut work, case, &mut idx, warnings);
+            axis_values.clear();
+            axis_values.extend(study.axes.iter().zip(&idx).map(|(a, &k)| &a.values[k]));
+            let status = push_case(&mut rows, &work, case, &result, &axis_values);
+            failed += u64::from(status == "error" || status == "out_of_range");
+            if rows.len() >= batch_rows(cols.len()) {
+                let batch = rows.finish().map_err(|e| Error::Domain(e.to_string()))?;
+                writer.write(&batch).map_err(encoding)?;
+            }
+        }
+        if !rows.is_empty() {
+            let batch = rows.finish().map_err(|e| Error::Domain(e.to_string()))?;
+            writer.write(&batch).map_err(encoding)?;
+        }
+        let meta = writer.finish().map_err(encoding)?;
+        let data: u64 = meta
+            .row_groups()
+            .iter()
+            .map(|g| g.compressed_size() as u64)
+            .sum();
+        let file = writer.inner().len() as u64;
+        Ok((failed, data, file.saturating_sub(data)))
+    };
+    (0..threads)
+        .into_par_iter()
+        .try_for_each(|_| encode(&mut (0..block_len.min(256))).map(drop))?;
+    // Blocks evenly spread from the first case to the last, dealt round to the threads.
+    let first = |b: u64| match blocks {
+        1 => 0,
+        _ => b * (n - block_len) / (blocks - 1),
+    };
+    let t0 = Instant::now();
+    let parts = (0..threads)
+        .into_par_iter()
+        .map(|t| {
+            encode(
+                &mut (t as u64..blocks)
+                    .step_by(threads)
+                    .flat_map(|b| first(b)..first(b) + block_len),
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let cases = blocks * block_len;
+    Ok(SampleCost {
+        cases,
+        failed: parts.iter().map(|p| p.0).sum(),
+        threads,
+        seconds_per_case: seconds / cases as f64,
+        bytes_per_row: parts.iter().map(|p| p.1).sum::<u64>() as f64 / cases as f64,
+        footer_bytes: parts.iter().map(|p| p.2).max().unwrap_or(0),
+    })
+}
+
 /// One open part file of a chunk (one per partition value).
 struct Part {
     rows: Rows,
@@ -315,24 +464,8 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
         };
         axis_values.clear();
         axis_values.extend(study.axes.iter().zip(&idx).map(|(a, &k)| &a.values[k]));
-        match &result {
-            Ok(a) => {
-                let (status, reason) = status_of(&work, a);
-                counts[STATUSES.iter().position(|s| *s == status).unwrap_or(4)] += 1;
-                part.rows
-                    .push(case, status, reason.as_deref(), &axis_values, Some(a));
-            }
-            Err(failure) => {
-                let status = match failure {
-                    Failure::OutOfRange { .. } => "out_of_range",
-                    Failure::Failed(_) => "error",
-                };
-                counts[STATUSES.iter().position(|s| *s == status).unwrap_or(4)] += 1;
-                let reason = failure.to_string();
-                part.rows
-                    .push(case, status, Some(&reason), &axis_values, None);
-            }
-        }
+        let status = push_case(&mut part.rows, &work, case, &result, &axis_values);
+        counts[STATUSES.iter().position(|s| *s == status).unwrap_or(4)] += 1;
         if part.rows.len() >= part.batch_rows {
             part.flush()?;
         }

@@ -524,3 +524,44 @@ fn collector_columns_equal_the_serialized_record() {
         "{nulls} nulls of {values} values"
     );
 }
+
+/// `check`'s output-size estimate, measured on blocks of the grid encoded as the runner
+/// encodes them, agrees with the size of the files the run writes (within 25 %: the sample
+/// is 8 blocks of consecutive cases, the run one file per chunk).
+#[test]
+fn check_estimates_the_output_size_from_a_measured_sample() {
+    let dir = temp_dir("estimate");
+    // 16 × 16 × 64 = 16,384 cases in chunks of 4,096: four part files.
+    let study = write_study(&dir, 64, "chunk_size = 4096");
+    let out = dir.join("out");
+    let r = run(&[
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-summary",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let written: u64 = parquet_files(&out.join("results"))
+        .iter()
+        .map(|f| std::fs::metadata(f).unwrap().len())
+        .sum();
+    let ls = stabsweep::cli::load_study(&study).unwrap();
+    let cost = stabsweep::study::runner::sample_cost(&ls.study, &ls.aircraft, 4, 1024).unwrap();
+    assert_eq!((cost.cases, cost.failed), (4096, 0));
+    let estimate = cost.output_bytes(&ls.study);
+    let ratio = estimate / written as f64;
+    eprintln!("estimated {estimate:.0} B, written {written} B");
+    assert!(
+        (0.75..1.25).contains(&ratio),
+        "estimated {estimate:.0} B, written {written} B"
+    );
+    assert!(cost.footer_bytes > 0 && cost.seconds_per_case > 0.0);
+    // The estimate is what `check` prints.
+    let t = String::from_utf8_lossy(&run(&["check", study.to_str().unwrap()]).stdout).to_string();
+    assert!(
+        t.contains("estimated output: ~") && t.contains("measured on 16384 cases"),
+        "{t}"
+    );
+}
