@@ -34,6 +34,21 @@ fn run(args: &[&str]) -> std::process::Output {
     out
 }
 
+/// `stabsweep run STUDY --out OUT --quiet EXTRA…`, which must succeed.
+fn run_study(study: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend(extra);
+    let r = run(&args);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    r
+}
+
 /// All rows of a results folder, sorted by case_id, as (case_id, status, static_margin, dr_damping).
 fn read_rows(results: &Path) -> Vec<(u64, String, Option<f64>, Option<f64>)> {
     let files = parquet_files(results);
@@ -59,14 +74,7 @@ fn run_writes_every_case_with_values_of_analyze() {
     let dir = temp_dir("basic");
     let study = write_study(&dir, 5, "");
     let out = dir.join("out");
-    let r = run(&[
-        "run",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let r = run_study(&study, &out, &[]);
     let text = String::from_utf8_lossy(&r.stdout);
     assert!(
         text.contains("1280 cases") && text.contains("complete:"),
@@ -534,15 +542,7 @@ fn check_estimates_the_output_size_from_a_measured_sample() {
     // 16 × 16 × 64 = 16,384 cases in chunks of 4,096: four part files.
     let study = write_study(&dir, 64, "chunk_size = 4096");
     let out = dir.join("out");
-    let r = run(&[
-        "run",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--no-summary",
-    ]);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    run_study(&study, &out, &["--no-summary"]);
     let written: u64 = parquet_files(&out.join("results"))
         .iter()
         .map(|f| std::fs::metadata(f).unwrap().len())
