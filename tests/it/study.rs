@@ -34,21 +34,6 @@ fn run(args: &[&str]) -> std::process::Output {
     out
 }
 
-/// `stabsweep run STUDY --out OUT --quiet EXTRA…`, which must succeed.
-fn run_study(study: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    let mut args = vec![
-        "run",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ];
-    args.extend(extra);
-    let r = run(&args);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    r
-}
-
 /// All rows of a results folder, sorted by case_id, as (case_id, status, static_margin, dr_damping).
 fn read_rows(results: &Path) -> Vec<(u64, String, Option<f64>, Option<f64>)> {
     let files = parquet_files(results);
@@ -74,8 +59,7 @@ fn run_writes_every_case_with_values_of_analyze() {
     let dir = temp_dir("basic");
     let study = write_study(&dir, 5, "");
     let out = dir.join("out");
-    let r = run_study(&study, &out, &[]);
-    let text = String::from_utf8_lossy(&r.stdout);
+    let text = run_study(&study, &out, &[]);
     assert!(
         text.contains("1280 cases") && text.contains("complete:"),
         "{text}"
