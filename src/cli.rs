@@ -668,8 +668,8 @@ fn check_study(path: &Path) -> Result<()> {
     }
     let names: Vec<&str> = cols.iter().map(|c| c.name.as_str()).collect();
     println!("columns ({}): {}", cols.len(), names.join(", "));
-    // Measured on this machine (one thread): blocks of consecutive cases spread over the grid,
-    // evaluated, collected and encoded as the runner does it.
+    // Measured on this machine, on every thread: blocks of consecutive cases spread over the
+    // grid, evaluated, collected and encoded as the runner does it.
     let cost = crate::study::runner::sample_cost(st, &ls.aircraft, 8, 4096)?;
     println!(
         "chunks: {} part files of up to {} cases",

@@ -160,9 +160,9 @@ pub fn tail_sizing_partial(results: LazyFrame, spec: &TailSizingSpec) -> LazyFra
         columns.extend(tail_key_columns(spec));
     }
     columns.extend([
-        // Masked (null where the condition fails) rather than filtered: the same minimum and
-        // maximum, but polars aggregates a masked column with its fast grouped kernels
-        // instead of filtering every group (tail-sizing map of design_space 8.0 -> 6.1–7.5 s).
+        // Masked (null where the condition fails) rather than filtered: the reduction's
+        // minimum and maximum are the same, and polars aggregates a masked column with its
+        // fast grouped kernels instead of filtering every group.
         when(col("sh_over_s").gt_eq(col("sh_over_s_control_limit")))
             .then(cg())
             .otherwise(lit(NULL))

@@ -421,14 +421,10 @@ fn results_pass(
         // The stability map's rows are selected first (polars' threads would run the
         // selection only after the grouped summaries' work queued before it), then written
         // while the grouped summaries aggregate.
-        let points = match do_map {
-            true => Some(
-                tables::stability_points(df.clone().lazy(), &axes)
-                    .collect()
-                    .map_err(domain)?,
-            ),
-            false => None,
-        };
+        let points = do_map
+            .then(|| tables::stability_points(df.clone().lazy(), &axes).collect())
+            .transpose()
+            .map_err(domain)?;
         let map_step = || -> Result<()> {
             if let (Some(w), Some(points)) = (map.as_mut(), &points) {
                 w.write(points)?;
