@@ -409,10 +409,51 @@ impl SummaryWriter {
         }
         let mut out = Vec::new();
         for (tmp, fin) in &self.paths {
-            std::fs::rename(tmp, fin).map_err(io(fin))?;
+            replace(tmp, fin).map_err(io(fin))?;
             out.push(fin.clone());
         }
         Ok(out)
+    }
+}
+
+/// Threads freeing the old versions of replaced summary files (see [`replace`]).
+static RETIRING: std::sync::Mutex<Vec<std::thread::JoinHandle<()>>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// Moves `tmp` into place over `fin` (atomically: a reader sees the old or the new file) and
+/// frees the old file on a thread of its own. Freeing a large file is slow where the file
+/// system discards freed blocks synchronously (ext4 `discard`, as on this machine): unlinking
+/// the old 1.4 GB stability-map CSV of design_space blocked for 0.9 s, and inside `rename` it
+/// held a rayon worker that the boundaries were waiting for. A second link keeps the old
+/// blocks alive through the rename, so the rename itself is quick; [`wait_retired`] joins.
+fn replace(tmp: &Path, fin: &Path) -> std::io::Result<()> {
+    let name = fin
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let old = fin.with_file_name(format!(".{name}.replaced.{}", std::process::id()));
+    let _ = std::fs::remove_file(&old);
+    let kept = fin.is_file() && std::fs::hard_link(fin, &old).is_ok();
+    if let Err(e) = std::fs::rename(tmp, fin) {
+        if kept {
+            let _ = std::fs::remove_file(&old);
+        }
+        return Err(e);
+    }
+    if kept {
+        let job = std::thread::spawn(move || {
+            let _ = std::fs::remove_file(&old);
+        });
+        RETIRING.lock().unwrap_or_else(|p| p.into_inner()).push(job);
+    }
+    Ok(())
+}
+
+/// Waits until the old versions of replaced summary files are freed.
+pub fn wait_retired() {
+    let jobs = std::mem::take(&mut *RETIRING.lock().unwrap_or_else(|p| p.into_inner()));
+    for job in jobs {
+        let _ = job.join();
     }
 }
 

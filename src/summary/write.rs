@@ -60,6 +60,13 @@ pub fn study_of(
 
 /// Computes and writes the summaries that apply; returns the paths written.
 pub fn summarize(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
+    let written = summarize_all(out, only);
+    // Also after an error: no old file is left behind under its temporary name.
+    super::sink::wait_retired();
+    written
+}
+
+fn summarize_all(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
     if let Some(o) = only {
         if !SUMMARIES.contains(&o) {
             return Err(Error::Input(vec![InputIssue {
