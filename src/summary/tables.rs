@@ -51,18 +51,6 @@ pub fn result_files(out: &Path, study: &crate::study::Study) -> std::io::Result<
     Ok(files)
 }
 
-/// Lazy scan of one results file, its partition value added as a column.
-pub fn scan_file(path: &Path, partition: &Option<(String, f64)>) -> PolarsResult<LazyFrame> {
-    let lf = LazyFrame::scan_parquet(
-        PlRefPath::from(path.to_string_lossy().as_ref()),
-        ScanArgsParquet::default(),
-    )?;
-    Ok(match partition {
-        Some((c, v)) => lf.with_column(lit(*v).alias(c.as_str())),
-        None => lf,
-    })
-}
-
 /// Lazy scan of `<out>/results/**/*.parquet`, hive partitions included.
 pub fn scan_results(out: &Path) -> PolarsResult<LazyFrame> {
     let pattern = out.join("results").join("**").join("*.parquet");
@@ -286,4 +274,97 @@ pub fn hq_envelope_partial(results: LazyFrame, x: &str, y: &str) -> LazyFrame {
         .filter(analysed())
         .group_by([col(x), col(y)])
         .agg(aggs)
+}
+
+/// Reads `columns` of one results file into a frame (its partition value as a column), with
+/// the parquet crate, one column per rayon task. Polars decodes the results' byte-stream-split
+/// floats one value at a time (`unspecialized_decode`, the largest single cost of the
+/// summaries); the parquet crate decodes them a page at a time.
+pub fn read_file(
+    path: &Path,
+    partition: &Option<(String, f64)>,
+    columns: &[&str],
+) -> std::result::Result<DataFrame, String> {
+    use parquet::arrow::ProjectionMask;
+    use parquet::arrow::arrow_reader::{
+        ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder,
+    };
+    use rayon::prelude::*;
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
+    let meta = ArrowReaderMetadata::load(&file, ArrowReaderOptions::new()).map_err(|e| err(&e))?;
+    let rows = meta.metadata().file_metadata().num_rows().max(0) as usize;
+    let read_one = |name: &str| -> std::result::Result<Column, String> {
+        if let Some((c, v)) = partition.as_ref().filter(|(c, _)| c == name) {
+            return Ok(Column::new_scalar(
+                c.as_str().into(),
+                Scalar::from(*v),
+                rows,
+            ));
+        }
+        let index = meta
+            .schema()
+            .index_of(name)
+            .map_err(|_| format!("column `{name}` not found"))?;
+        // A file of its own: clones of one handle share its position.
+        let f = std::fs::File::open(path).map_err(|e| err(&e))?;
+        let reader = ParquetRecordBatchReaderBuilder::new_with_metadata(f, meta.clone())
+            .with_projection(ProjectionMask::roots(meta.parquet_schema(), [index]))
+            .with_batch_size(rows.max(1))
+            .build()
+            .map_err(|e| err(&e))?;
+        let name: PlSmallStr = name.into();
+        let mut series = Series::new_empty(name.clone(), &DataType::Null);
+        for (k, batch) in reader.enumerate() {
+            let part = polars_series(name.clone(), batch.map_err(|e| err(&e))?.column(0))?;
+            if k == 0 {
+                series = part;
+            } else {
+                series.append(&part).map_err(|e| err(&e))?;
+            }
+        }
+        Ok(series.into())
+    };
+    let cols = columns
+        .par_iter()
+        .map(|c| read_one(c))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    DataFrame::new(rows, cols).map_err(|e| err(&e))
+}
+
+/// An Arrow array of the parquet crate as a polars series (values copied).
+fn polars_series(
+    name: PlSmallStr,
+    array: &arrow_array::ArrayRef,
+) -> std::result::Result<Series, String> {
+    use arrow_array::{Array, Float64Array, StringArray, UInt8Array, UInt32Array, UInt64Array};
+    fn down<'a, T: 'static>(
+        a: &'a arrow_array::ArrayRef,
+        name: &str,
+    ) -> std::result::Result<&'a T, String> {
+        a.as_any()
+            .downcast_ref::<T>()
+            .ok_or_else(|| format!("column `{name}`: unexpected type"))
+    }
+    macro_rules! numbers {
+        ($arrow:ty, $polars:ty) => {{
+            let a = down::<$arrow>(array, &name)?;
+            if a.null_count() == 0 {
+                <$polars>::from_vec(name, a.values().to_vec()).into_series()
+            } else {
+                <$polars>::from_iter_options(name, a.iter()).into_series()
+            }
+        }};
+    }
+    Ok(match array.data_type() {
+        arrow_schema::DataType::Float64 => numbers!(Float64Array, Float64Chunked),
+        arrow_schema::DataType::UInt64 => numbers!(UInt64Array, UInt64Chunked),
+        arrow_schema::DataType::UInt32 => numbers!(UInt32Array, UInt32Chunked),
+        arrow_schema::DataType::UInt8 => numbers!(UInt8Array, UInt8Chunked),
+        arrow_schema::DataType::Utf8 => {
+            StringChunked::from_iter_options(name, down::<StringArray>(array, "")?.iter())
+                .into_series()
+        }
+        other => return Err(format!("column `{name}`: type {other} not read")),
+    })
 }

@@ -305,7 +305,6 @@ fn results_pass(
     }
     let mut seen = std::collections::HashSet::new();
     needed.retain(|c| seen.insert(*c));
-    let select: Vec<Expr> = needed.iter().map(|c| col(*c)).collect();
 
     let n = study.case_count() as usize;
     let (mut spiral, mut dutch) = if do_bounds {
@@ -333,8 +332,7 @@ fn results_pass(
     let read = |i: usize| -> Option<Result<DataFrame>> {
         let (path, partition) = files.get(i)?;
         Some(
-            tables::scan_file(path, partition)
-                .and_then(|lf| lf.select(select.clone()).collect())
+            tables::read_file(path, partition, &needed)
                 .map_err(|e| Error::Domain(format!("{}: {e}", path.display()))),
         )
     };
@@ -445,39 +443,48 @@ fn results_pass(
         next = following;
     }
     // The map's last encode runs beside the boundary refinement (model evaluations on every
-    // core); the grouped summaries' final reductions come after it, when the boundaries' grid
-    // values are freed (both at once would raise the peak memory).
-    let bounds = move || -> Result<Vec<PathBuf>> {
-        if !do_bounds {
-            return Ok(Vec::new());
-        }
-        let df = boundaries_frame(study, aircraft, &spiral, &dutch)?;
-        drop((spiral, dutch));
-        write_frame(dir, "stability_boundaries", meanings, df)
+    // core). The grouped summaries' final reductions run once the boundaries' grid values are
+    // freed (both at once would raise the peak memory), beside the boundaries' table.
+    let points = move || {
+        do_bounds.then(|| super::boundaries::boundary_points(study, aircraft, &spiral, &dutch))
     };
     let finish_map = || map.map_or(Ok(Vec::new()), SummaryWriter::finish);
-    let (mapped, bounds) = rayon::join(finish_map, bounds);
+    let (mapped, points) = rayon::join(finish_map, points);
     let mut written = mapped?;
-    if let (true, Some(spec)) = (do_tail, &tail_spec) {
-        tail_done.extend(tail_parts);
-        let df = tables::tail_sizing_final(
-            concat(tail_done, UnionArgs::default()).map_err(domain)?,
-            spec,
-        )
-        .collect()
-        .map_err(domain)?;
-        written.extend(write_frame(dir, "tail_sizing", meanings, df)?);
-    }
-    if let (true, Some((x, y))) = (do_hq, &hq_axes) {
-        let df = tables::hq_envelope_final(
-            concat(hq_parts, UnionArgs::default()).map_err(domain)?,
-            x,
-            y,
-        )
-        .collect()
-        .map_err(domain)?;
-        written.extend(write_frame(dir, "hq_envelope", meanings, df)?);
-    }
+    let bounds = move || -> Result<Vec<PathBuf>> {
+        let Some(points) = points else {
+            return Ok(Vec::new());
+        };
+        let df = boundaries_frame(study, &points)?;
+        drop(points);
+        write_frame(dir, "stability_boundaries", meanings, df)
+    };
+    let grouped = || -> Result<Vec<PathBuf>> {
+        let mut written = Vec::new();
+        if let (true, Some(spec)) = (do_tail, &tail_spec) {
+            tail_done.extend(tail_parts);
+            let df = tables::tail_sizing_final(
+                concat(tail_done, UnionArgs::default()).map_err(domain)?,
+                spec,
+            )
+            .collect()
+            .map_err(domain)?;
+            written.extend(write_frame(dir, "tail_sizing", meanings, df)?);
+        }
+        if let (true, Some((x, y))) = (do_hq, &hq_axes) {
+            let df = tables::hq_envelope_final(
+                concat(hq_parts, UnionArgs::default()).map_err(domain)?,
+                x,
+                y,
+            )
+            .collect()
+            .map_err(domain)?;
+            written.extend(write_frame(dir, "hq_envelope", meanings, df)?);
+        }
+        Ok(written)
+    };
+    let (grouped, bounds) = rayon::join(grouped, bounds);
+    written.extend(grouped?);
     written.extend(bounds?);
     Ok(written)
 }
@@ -485,13 +492,11 @@ fn results_pass(
 /// The spiral and Dutch-roll boundaries of the stability map as a table.
 fn boundaries_frame(
     study: &crate::study::Study,
-    aircraft: &crate::aircraft::Aircraft,
-    spiral: &[f64],
-    dutch: &[f64],
+    points: &[super::boundaries::BoundaryPoint],
 ) -> Result<DataFrame> {
     use crate::aircraft::setter::AxisValue;
-    let points = super::boundaries::boundary_points(study, aircraft, spiral, dutch);
     let h = points.len();
+    let axis_names: Vec<String> = study.axes.iter().map(|a| a.column()).collect();
     let mut cols = vec![
         Column::from(Series::new(
             "boundary".into(),
@@ -504,7 +509,7 @@ fn boundaries_frame(
             "along_axis".into(),
             points
                 .iter()
-                .map(|p| study.axes[p.line].column())
+                .map(|p| axis_names[p.line].as_str())
                 .collect::<Vec<_>>(),
         )),
         Column::from(Series::new(
