@@ -4,7 +4,8 @@
 //!
 //! `dynamics_case`: trim + both linear models + eigenvalues + mode identification + levels
 //! (the issue-3 target: ≤ 2 µs). `analyze_case`: the whole chapter-3 + chapter-4 analysis of
-//! one case, as `analyze --json` computes it (without printing). `eigen_*`: one 4×4 matrix.
+//! one case, as `analyze --json` computes it (without printing). `lateral_point`: one
+//! evaluation of the stability-boundary refinement. `eigen_*`: one 4×4 matrix.
 
 use divan::{Bencher, black_box};
 use stabsweep::analysis::{Condition, analyze};
@@ -58,6 +59,17 @@ fn dynamics_case(b: Bencher) {
 fn analyze_case(b: Bencher) {
     let ac = a300();
     b.bench(|| analyze(black_box(&ac), black_box(COND)));
+}
+
+/// One evaluation of the stability-boundary refinement: the lateral part of the analysis
+/// (`lateral_at`) and the lateral modes, which give the Dutch-roll criterion.
+#[divan::bench]
+fn lateral_point(b: Bencher) {
+    let ac = a300();
+    b.bench(|| {
+        let p = stabsweep::analysis::lateral_at(black_box(&ac), black_box(COND)).unwrap();
+        (p.spiral_criterion, p.modes())
+    });
 }
 
 #[divan::bench]

@@ -314,7 +314,10 @@ pub fn read_file(
             .build()
             .map_err(|e| err(&e))?;
         let name: PlSmallStr = name.into();
-        let mut series = Series::new_empty(name.clone(), &DataType::Null);
+        // A file without rows still gives its columns their types.
+        let data_type = meta.schema().field(index).data_type().clone();
+        let empty = arrow_array::new_empty_array(&data_type);
+        let mut series = polars_series(name.clone(), &empty)?;
         for (k, batch) in reader.enumerate() {
             let part = polars_series(name.clone(), batch.map_err(|e| err(&e))?.column(0))?;
             if k == 0 {

@@ -543,3 +543,61 @@ fn lateral_evaluation_equals_the_full_analysis() {
     }
     assert!(checked >= 30, "{checked} cases");
 }
+
+/// The summaries' reader (the parquet crate, a column per task) gives the frame polars' own
+/// reader gives: the same types, values and nulls, and the partition's value as a column.
+#[test]
+fn results_reader_equals_polars_scan() {
+    use polars::prelude::*;
+    let dir = temp_dir("reader");
+    let study = dir.join("reader.toml");
+    // Speeds up to Mach 0.85 at sea level: out_of_range rows have null outputs.
+    std::fs::write(
+        &study,
+        "[study]\nname = \"reader\"\naircraft = \"aircraft/a300.toml\"\n\
+         partition_by = \"flight.altitude\"\ncolumns = \"all\"\n\
+         [[axis]]\npath = \"flight.altitude\"\nvalues = [0.0, 6000.0]\n\
+         [[axis]]\npath = \"cg.x_over_mac\"\nlinspace = [0.0, 0.6, 7]\n\
+         [[axis]]\npath = \"flight.speed\"\nlinspace = [60.0, 290.0, 12]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    run_study(&study, &out, &["--no-summary"]);
+    let (study, _, _) = stabsweep::summary::write::study_of(&out).unwrap();
+    let files = stabsweep::summary::tables::result_files(&out, &study).unwrap();
+    assert_eq!(files.len(), 2);
+    let cols = [
+        "status",
+        "status_reason",
+        "case_id",
+        "flight_altitude",
+        "cg_x_over_mac",
+        "flight_speed",
+        "cn_beta",
+        "trim_speed",
+        "sp_level",
+        "level_overall",
+    ];
+    let mut nulls = 0;
+    for (path, partition) in &files {
+        let ours = stabsweep::summary::tables::read_file(path, partition, &cols).unwrap();
+        let (axis, value) = partition.clone().unwrap();
+        let theirs = LazyFrame::scan_parquet(
+            PlRefPath::from(path.to_string_lossy().as_ref()),
+            ScanArgsParquet::default(),
+        )
+        .unwrap()
+        .with_column(lit(value).alias(axis.as_str()))
+        .select(cols.iter().map(|c| col(*c)).collect::<Vec<_>>())
+        .collect()
+        .unwrap();
+        assert_eq!(ours.schema(), theirs.schema(), "{}", path.display());
+        assert!(ours.equals_missing(&theirs), "{}", path.display());
+        nulls += ours.column("trim_speed").unwrap().null_count();
+    }
+    assert!(nulls > 0, "the test needs null outputs");
+    // A missing column is an error naming it.
+    let err =
+        stabsweep::summary::tables::read_file(&files[0].0, &files[0].1, &["no_such"]).unwrap_err();
+    assert!(err.contains("no_such"), "{err}");
+}
