@@ -355,7 +355,17 @@ fn polars_series(
             if a.null_count() == 0 {
                 <$polars>::from_vec(name, a.values().to_vec()).into_series()
             } else {
-                <$polars>::from_iter_options(name, a.iter()).into_series()
+                match a.nulls().filter(|n| n.offset() == 0) {
+                    Some(nulls) => {
+                        let validity = polars_arrow::bitmap::Bitmap::from_u8_slice(
+                            nulls.buffer().as_slice(),
+                            a.len(),
+                        );
+                        <$polars>::from_vec_validity(name, a.values().to_vec(), Some(validity))
+                            .into_series()
+                    }
+                    None => <$polars>::from_iter_options(name, a.iter()).into_series(),
+                }
             }
         }};
     }
