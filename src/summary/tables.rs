@@ -1,6 +1,7 @@
 //! Summary tables computed lazily with polars over a study's `results/` folder (partitioned or
-//! not): only the columns a summary needs are read (projection pushdown), failed cases are
-//! filtered at the scan (predicate pushdown).
+//! not), file by file: only the columns the summaries need are read ([`read_file`]; the
+//! parquet crate decodes them, a column per rayon task), and failed cases are filtered before
+//! any aggregate.
 
 use polars::prelude::*;
 use std::path::Path;
