@@ -431,8 +431,16 @@ fn replace(tmp: &Path, fin: &Path) -> std::io::Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_default();
-    let old = fin.with_file_name(format!(".{name}.replaced.{}", std::process::id()));
-    let _ = std::fs::remove_file(&old);
+    // Old versions a killed process left are freed here, whoever left them.
+    let stale = format!(".{name}.replaced.");
+    if let Some(entries) = fin.parent().and_then(|d| std::fs::read_dir(d).ok()) {
+        for e in entries.flatten() {
+            if e.file_name().to_string_lossy().starts_with(&stale) {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    let old = fin.with_file_name(format!("{stale}{}", std::process::id()));
     let kept = fin.is_file() && std::fs::hard_link(fin, &old).is_ok();
     if let Err(e) = std::fs::rename(tmp, fin) {
         if kept {
@@ -682,4 +690,39 @@ fn to_arrow(s: &polars::prelude::Series) -> Result<ArrayRef> {
             )));
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A replaced file is swapped in place and its old version freed, including old versions
+    /// a killed process left under another process id.
+    #[test]
+    fn replace_swaps_the_file_and_frees_old_versions() {
+        let dir = std::env::temp_dir().join(format!("stabsweep-replace-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let (tmp, fin) = (dir.join(".map.csv.tmp"), dir.join("map.csv"));
+        std::fs::write(&fin, "old").unwrap();
+        std::fs::write(dir.join(".map.csv.replaced.1"), "left by a killed run").unwrap();
+        std::fs::write(&tmp, "new").unwrap();
+        replace(&tmp, &fin).unwrap();
+        wait_retired();
+        assert_eq!(std::fs::read_to_string(&fin).unwrap(), "new");
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["map.csv"]);
+        // A first write has nothing to replace.
+        std::fs::write(&tmp, "first").unwrap();
+        replace(&tmp, &dir.join("other.csv")).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(dir.join("other.csv")).unwrap(),
+            "first"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
