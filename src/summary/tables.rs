@@ -376,8 +376,8 @@ fn polars_series(
         arrow_schema::DataType::UInt32 => numbers!(UInt32Array, UInt32Chunked),
         arrow_schema::DataType::UInt8 => numbers!(UInt8Array, UInt8Chunked),
         arrow_schema::DataType::Utf8 => {
-            StringChunked::from_iter_options(name, down::<StringArray>(array, "")?.iter())
-                .into_series()
+            let a = down::<StringArray>(array, &name)?;
+            StringChunked::from_iter_options(name, a.iter()).into_series()
         }
         other => return Err(format!("column `{name}`: type {other} not read")),
     })
