@@ -5,12 +5,12 @@
 //! The result is a flat record whose field names are the `--json` keys and, later, the
 //! Parquet column names; [`crate::outputs::OUTPUTS`] gives each one's unit and meaning.
 
-use crate::aircraft::Aircraft;
+use crate::aircraft::{Aircraft, Fuselage, FuselageShape};
 use crate::physics::atmosphere::{self, G0};
 use crate::physics::dynamics::rotate_lateral_derivatives;
 use crate::physics::lateral::{self, LateralDerivatives, LateralGeometry};
 use crate::physics::longitudinal::{self, Longitudinal, StickForce, TrimDerivatives};
-use crate::physics::swept_wing::{self, Surface};
+use crate::physics::swept_wing::{self, Surface, Sweep};
 use crate::physics::tail_sizing::Scissor;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -203,6 +203,147 @@ pub struct Aero {
     pub cm0_wf: f64,
 }
 
+/// The inputs a [`Planform`] is made of, and nothing else: the geometry of wing, tail, fin and
+/// fuselage, the aileron stations and the climb angle.
+#[derive(Debug, Clone, PartialEq)]
+struct PlanformInputs {
+    scalars: PlanformScalars,
+    fuselage_shape: Option<FuselageShape>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct PlanformScalars {
+    span: f64,
+    area: f64,
+    sweep_quarter_chord: f64,
+    taper: f64,
+    section_slope: f64,
+    ht_aspect_ratio: Option<f64>,
+    ht_sweep_half_chord: f64,
+    vt_aspect_ratio: Option<f64>,
+    vt_sweep_half_chord: f64,
+    fuselage: Fuselage,
+    wing_z0_over_r: f64,
+    aileron_inner: f64,
+    aileron_outer: f64,
+    climb_angle: f64,
+}
+
+impl PlanformScalars {
+    fn of(ac: &Aircraft) -> PlanformScalars {
+        let (w, ht, vt) = (&ac.wing, &ac.horizontal_tail, &ac.vertical_tail);
+        PlanformScalars {
+            span: w.span,
+            area: w.area,
+            sweep_quarter_chord: w.sweep_quarter_chord_deg,
+            taper: w.taper_ratio,
+            section_slope: w.section_lift_slope,
+            ht_aspect_ratio: ht.aspect_ratio,
+            ht_sweep_half_chord: ht.sweep_half_chord_deg,
+            vt_aspect_ratio: vt.aspect_ratio,
+            vt_sweep_half_chord: vt.sweep_half_chord_deg,
+            fuselage: ac.fuselage.clone(),
+            wing_z0_over_r: w.z0_over_r,
+            aileron_inner: w.aileron_inner_station,
+            aileron_outer: w.aileron_outer_station,
+            climb_angle: ac.flight.climb_angle_deg,
+        }
+    }
+}
+
+/// The part of an aircraft's analysis that depends on its geometry alone, not on the flight
+/// condition or the CG: the lifting surfaces as the sweep and Mach corrections see them, with
+/// their slopes at M = 0; the quarter-chord sweep's trigonometry; the fuselage and aileron
+/// terms of the lateral estimates. A study's cases usually share it (its usual axes — CG,
+/// tail size, dihedral, speed, altitude — leave it alone), so the runner keeps one per worker
+/// and [`Planform::update`]s it: taken again for every case, these terms were about a
+/// twentieth of a case's time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planform {
+    inputs: PlanformInputs,
+    /// Λ = b²/S.
+    aspect_ratio: f64,
+    wing: Surface,
+    /// The wing's Helmbold–DATCOM slope at M = 0.
+    wing_slope_0: f64,
+    /// Tail and fin (where their aspect ratio is given) and their slopes at M = 0.
+    ht: Option<(Surface, f64)>,
+    vt: Option<(Surface, f64)>,
+    sweep_quarter_chord: Sweep,
+    fuselage_h2_integral: f64,
+    k2: f64,
+    cy_beta_fuselage: f64,
+    fuselage_dihedral: f64,
+    aileron_span_factor: f64,
+    cos_climb: f64,
+}
+
+impl Planform {
+    pub fn of(ac: &Aircraft) -> Planform {
+        Planform::from_inputs(PlanformInputs {
+            scalars: PlanformScalars::of(ac),
+            fuselage_shape: ac.fuselage_shape.clone(),
+        })
+    }
+
+    /// Takes the planform again if `ac`'s geometry is not the one this was made of.
+    pub fn update(&mut self, ac: &Aircraft) {
+        let scalars = PlanformScalars::of(ac);
+        if scalars != self.inputs.scalars || ac.fuselage_shape != self.inputs.fuselage_shape {
+            *self = Planform::of(ac);
+        }
+    }
+
+    fn from_inputs(inputs: PlanformInputs) -> Planform {
+        let p = &inputs.scalars;
+        let lam = p.span * p.span / p.area;
+        let half_span = 0.5 * p.span;
+        let wing = Surface {
+            aspect_ratio: lam,
+            sweep_half_chord: Sweep::new(swept_wing::sweep_at(
+                p.sweep_quarter_chord,
+                0.25,
+                0.5,
+                lam,
+                p.taper,
+            )),
+            section_slope: p.section_slope,
+        };
+        let tail = |aspect_ratio: Option<f64>, sweep_half_chord: f64| {
+            aspect_ratio.map(|aspect_ratio| {
+                let s = Surface {
+                    aspect_ratio,
+                    sweep_half_chord: Sweep::new(sweep_half_chord),
+                    section_slope: p.section_slope,
+                };
+                (s, s.lift_slope(0.0))
+            })
+        };
+        let f = &p.fuselage;
+        let (volume, h2) = fuselage_integrals(f, inputs.fuselage_shape.as_ref());
+        Planform {
+            aspect_ratio: lam,
+            wing,
+            wing_slope_0: wing.lift_slope(0.0),
+            ht: tail(p.ht_aspect_ratio, p.ht_sweep_half_chord),
+            vt: tail(p.vt_aspect_ratio, p.vt_sweep_half_chord),
+            sweep_quarter_chord: Sweep::new(p.sweep_quarter_chord),
+            fuselage_h2_integral: h2,
+            k2: f
+                .k2
+                .unwrap_or_else(|| lateral::munk_k2(f.length / f.max_height)),
+            cy_beta_fuselage: lateral::cy_beta_fuselage(volume, p.area),
+            fuselage_dihedral: lateral::fuselage_effective_dihedral(
+                0.5 * f.max_width / half_span,
+                p.wing_z0_over_r,
+            ),
+            aileron_span_factor: lateral::aileron_span_factor(p.aileron_inner, p.aileron_outer),
+            cos_climb: p.climb_angle.cos(),
+            inputs,
+        }
+    }
+}
+
 /// Lift slopes and downwash at Mach number `mach`:
 /// - (CLα)WF: the given low-speed value × the wing's factor CLα(M)/CLα(0), or the
 ///   Helmbold–DATCOM estimate (DATCOM 4.1.3.2; Helmbold 1942 when unswept at M = 0);
@@ -211,60 +352,32 @@ pub struct Aero {
 /// - ∂αD/∂α: the given low-speed value × the wing's factor (DATCOM 4.4.1), or the
 ///   elliptic-wing far-field value 2(CLα)WF/(πΛ).
 pub fn aerodynamics(ac: &Aircraft, mach: f64) -> Aero {
-    let [aero] = aerodynamics_at(ac, [mach]);
+    let [aero] = aerodynamics_at(ac, &Planform::of(ac), [mach]);
     aero
 }
 
-/// [`aerodynamics`] at several Mach numbers at once (the planform terms are computed once).
-pub fn aerodynamics_at<const N: usize>(ac: &Aircraft, machs: [f64; N]) -> [Aero; N] {
-    let lam = ac.aspect_ratio();
-    let section_slope = ac.wing.section_lift_slope;
-    let wing = Surface {
-        aspect_ratio: lam,
-        sweep_half_chord: swept_wing::sweep_at(
-            ac.wing.sweep_quarter_chord_deg,
-            0.25,
-            0.5,
-            lam,
-            ac.wing.taper_ratio,
-        ),
-        section_slope,
-    };
+/// [`aerodynamics`] at several Mach numbers at once, on the aircraft's [`Planform`].
+pub fn aerodynamics_at<const N: usize>(ac: &Aircraft, pf: &Planform, machs: [f64; N]) -> [Aero; N] {
+    let lam = pf.aspect_ratio;
     let ht = &ac.horizontal_tail;
     let vt = &ac.vertical_tail;
-    let tail = |aspect_ratio: Option<f64>, sweep_half_chord: f64| {
-        aspect_ratio.map(|aspect_ratio| Surface {
-            aspect_ratio,
-            sweep_half_chord,
-            section_slope,
-        })
-    };
-    let (ht_surface, vt_surface) = (
-        tail(ht.aspect_ratio, ht.sweep_half_chord_deg),
-        tail(vt.aspect_ratio, vt.sweep_half_chord_deg),
-    );
-    // Each surface's slope at M = 0 and at every Mach number asked for.
-    let slopes = |s: &Surface| (s.lift_slope(0.0), s.lift_slopes(machs));
-    let (wing_0, wing_at) = slopes(&wing);
+    let wing_at = pf.wing.lift_slopes(machs);
     // Compressibility factor CLα(M)/CLα(0) of a tail (1 without an aspect ratio).
-    let factors = |s: Option<Surface>| {
-        s.map_or([1.0; N], |s| {
-            let (zero, at) = slopes(&s);
-            at.map(|x| x / zero)
-        })
+    let factors = |s: Option<(Surface, f64)>| {
+        s.map_or([1.0; N], |(s, zero)| s.lift_slopes(machs).map(|x| x / zero))
     };
-    let (ht_factor, vt_factor) = (factors(ht_surface), factors(vt_surface));
+    let (ht_factor, vt_factor) = (factors(pf.ht), factors(pf.vt));
     std::array::from_fn(|i| {
         let mach = machs[i];
         let wing_slope = wing_at[i];
-        let wing_factor = wing_slope / wing_0;
+        let wing_factor = wing_slope / pf.wing_slope_0;
         let cl_alpha_wf = ac.wing.cl_alpha_wf.map_or(wing_slope, |a| a * wing_factor);
         let (x_ac_shift, cm0_shift) = ac.mach_effects.as_ref().map_or((0.0, 0.0), |t| t.at(mach));
         Aero {
             mach,
             x_lwf: ac.wing.x_lwf_mac + x_ac_shift,
             cm0_wf: ac.wing.cm0_wf + cm0_shift,
-            wing,
+            wing: pf.wing,
             cl_alpha_wf,
             cl_alpha_h: ht.cl_alpha * ht_factor[i],
             cy_beta_v: vt.cy_beta * vt_factor[i],
@@ -317,9 +430,8 @@ pub fn scissor(ac: &Aircraft, aero: &Aero) -> Scissor {
 /// Fuselage volume VF and ∫hF² dxF [m³]: integrated from the shape (trapezoids) when given,
 /// else from the volume with a constant width-to-height ratio, ∫hF² dxF = 4 VF hF0/(π bF0)
 /// (before Eq. 3.72).
-pub fn fuselage_integrals(ac: &Aircraft) -> (f64, f64) {
-    let f = &ac.fuselage;
-    match &ac.fuselage_shape {
+pub fn fuselage_integrals(f: &Fuselage, shape: Option<&FuselageShape>) -> (f64, f64) {
+    match shape {
         Some(shape) => {
             let (mut vol, mut h2) = (0.0, 0.0);
             for i in 1..shape.x.len() {
@@ -339,10 +451,15 @@ pub fn fuselage_integrals(ac: &Aircraft) -> (f64, f64) {
 
 /// The drag polar with wave drag (module [`swept_wing`]).
 pub fn drag_polar(ac: &Aircraft) -> swept_wing::DragPolar {
+    drag_polar_swept(ac, Sweep::new(ac.wing.sweep_quarter_chord_deg))
+}
+
+/// [`drag_polar`] with the wing's quarter-chord sweep taken already.
+fn drag_polar_swept(ac: &Aircraft, sweep_quarter_chord: Sweep) -> swept_wing::DragPolar {
     swept_wing::DragPolar {
         cd0: ac.drag.cd0,
         k_induced: 1.0 / (PI * ac.aspect_ratio() * ac.drag.oswald_efficiency),
-        sweep_quarter_chord: ac.wing.sweep_quarter_chord_deg,
+        sweep_quarter_chord,
         thickness_ratio: ac.wing.thickness_ratio,
         korn_factor: ac.wing.korn_factor,
     }
@@ -418,7 +535,7 @@ impl Trimmed {
     }
 }
 
-fn trimmed(ac: &Aircraft, cond: Condition) -> Result<Trimmed, Failure> {
+fn trimmed(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<Trimmed, Failure> {
     let atm = atmosphere::isa(cond.altitude).map_err(|message| Failure::OutOfRange {
         key: "flight.altitude",
         message,
@@ -437,7 +554,7 @@ fn trimmed(ac: &Aircraft, cond: Condition) -> Result<Trimmed, Failure> {
         });
     }
     let step = Trimmed::mach_step(mach);
-    let [aero, below, above] = aerodynamics_at(ac, [mach, mach - step, mach + step]);
+    let [aero, below, above] = aerodynamics_at(ac, pf, [mach, mach - step, mach + step]);
     let (s, l_mu) = (ac.wing.area, ac.wing.mac);
     let x_cg = ac.cg.x_over_mac;
     let given = &ac.derivatives;
@@ -445,7 +562,7 @@ fn trimmed(ac: &Aircraft, cond: Condition) -> Result<Trimmed, Failure> {
     let lon = longitudinal_model(ac, &aero);
     // CL of the trimmed flight, Eq. (4.1): 2 m g cos γ0/(ρ V² S).
     let weight = ac.mass.mass * G0;
-    let cl = longitudinal::cl_level(weight * ac.flight.climb_angle_deg.cos(), rho, v, s);
+    let cl = longitudinal::cl_level(weight * pf.cos_climb, rho, v, s);
     let mu = longitudinal::mu(ac.mass.mass, rho, s, l_mu);
     let est_cl_alpha = lon.cl_alpha();
     let d = TrimDerivatives {
@@ -483,14 +600,9 @@ struct Lateral {
     ld: LateralDerivatives,
 }
 
-fn lateral_derivatives(ac: &Aircraft, t: &Trimmed) -> Lateral {
+fn lateral_derivatives(ac: &Aircraft, pf: &Planform, t: &Trimmed) -> Lateral {
     let (s, l_mu) = (ac.wing.area, ac.wing.mac);
     let x_cg = ac.cg.x_over_mac;
-    let (fus_volume, fus_h2) = fuselage_integrals(ac);
-    let k2 = ac
-        .fuselage
-        .k2
-        .unwrap_or_else(|| lateral::munk_k2(ac.fuselage.length / ac.fuselage.max_height));
     let vt = &ac.vertical_tail;
     let r_v = vt.arm - (x_cg - ac.wing.x_lwf_mac) * l_mu;
     let geo = LateralGeometry {
@@ -502,14 +614,12 @@ fn lateral_derivatives(ac: &Aircraft, t: &Trimmed) -> Lateral {
         cd_p: ac.wing.cd_p,
         cl: t.cl,
         alpha: t.trim.alpha,
-        aileron_inner: ac.wing.aileron_inner_station,
-        aileron_outer: ac.wing.aileron_outer_station,
+        aileron_span_factor: pf.aileron_span_factor,
         aileron_tau: ac.wing.aileron_effectiveness,
-        fuselage_volume: fus_volume,
-        fuselage_h2_integral: fus_h2,
-        k2,
-        fuselage_radius: 0.5 * ac.fuselage.max_width,
-        wing_z0_over_r: ac.wing.z0_over_r,
+        cy_beta_fuselage: pf.cy_beta_fuselage,
+        fuselage_h2_integral: pf.fuselage_h2_integral,
+        k2: pf.k2,
+        fuselage_dihedral: pf.fuselage_dihedral,
         s_v: ac.sv(),
         r_v,
         h_v: vt.height,
@@ -520,7 +630,7 @@ fn lateral_derivatives(ac: &Aircraft, t: &Trimmed) -> Lateral {
         rudder_tau: vt.rudder_effectiveness,
         sidewash_per_aileron: vt.sidewash_per_aileron,
         mach: t.mach,
-        sweep_quarter_chord: ac.wing.sweep_quarter_chord_deg,
+        sweep_quarter_chord: pf.sweep_quarter_chord,
         sweep_half_chord: t.aero.wing.sweep_half_chord,
         taper: ac.wing.taper_ratio,
         x_ac_aft_of_cg: t.lon.x_lwf - x_cg,
@@ -565,8 +675,13 @@ impl LateralPoint {
 }
 
 pub fn lateral_at(ac: &Aircraft, cond: Condition) -> Result<LateralPoint, Failure> {
-    let t = trimmed(ac, cond)?;
-    let ld = lateral_derivatives(ac, &t).ld;
+    lateral_on(ac, &Planform::of(ac), cond)
+}
+
+/// [`lateral_at`] on the aircraft's [`Planform`] (kept up to date by the caller).
+pub fn lateral_on(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<LateralPoint, Failure> {
+    let t = trimmed(ac, pf, cond)?;
+    let ld = lateral_derivatives(ac, pf, &t).ld;
     let gamma0 = ac.flight.climb_angle_deg;
     Ok(LateralPoint {
         derivatives: ld,
@@ -587,7 +702,18 @@ pub fn analyze_with(
     cond: Condition,
     with_warnings: bool,
 ) -> Result<Analysis, Failure> {
-    let t = trimmed(ac, cond)?;
+    analyze_on(ac, &Planform::of(ac), cond, with_warnings)
+}
+
+/// As [`analyze_with`], on the aircraft's [`Planform`] (kept up to date by the caller with
+/// [`Planform::update`]; a study runs every case of a worker on one).
+pub fn analyze_on(
+    ac: &Aircraft,
+    pf: &Planform,
+    cond: Condition,
+    with_warnings: bool,
+) -> Result<Analysis, Failure> {
+    let t = trimmed(ac, pf, cond)?;
     let Trimmed {
         atm,
         rho,
@@ -627,7 +753,7 @@ pub fn analyze_with(
     let x_mp = longitudinal::x_mp(x_np, d.cm_q, mu);
     let x_mp_free = longitudinal::x_mp(x_np_free, delta_free * d.cm_q, mu);
 
-    let polar = drag_polar(ac);
+    let polar = drag_polar_swept(ac, pf.sweep_quarter_chord);
     let cd = polar.cd(cl, mach);
     let eta_tail_aft = longitudinal::trim_eta_tail_aft(d.cm_0, static_margin, cl, d.cm_eta);
     let stab_trim =
@@ -668,7 +794,7 @@ pub fn analyze_with(
 
     // ---- Lateral.
     let vt = &ac.vertical_tail;
-    let Lateral { geo, est, ld } = lateral_derivatives(ac, &t);
+    let Lateral { geo, est, ld } = lateral_derivatives(ac, pf, &t);
     let k2 = geo.k2;
     let sideslip = lateral::steady_sideslip(&ld, cl);
     let engines = ac.propulsion.engines.round() as u32;

@@ -4,7 +4,7 @@
 //! rates p·s/V, r·s/V. Each derivative is the sum of fuselage, wing and fin parts
 //! (summary table of section 3.2.5), kept separately in [`Parts`].
 
-use crate::physics::swept_wing::{self, Surface};
+use crate::physics::swept_wing::{self, Surface, Sweep};
 use std::f64::consts::PI;
 
 /// Geometry and aerodynamics the lateral estimates need, in the lecture's symbols.
@@ -24,16 +24,17 @@ pub struct LateralGeometry {
     /// x axis) of the flight condition.
     pub cl: f64,
     pub alpha: f64,
-    /// Aileron span stations y/s and effectiveness ∂α/∂ξ.
-    pub aileron_inner: f64,
-    pub aileron_outer: f64,
+    /// Aileron span factor of Eq. (3.93) ([`aileron_span_factor`] of the span stations) and
+    /// effectiveness ∂α/∂ξ.
+    pub aileron_span_factor: f64,
     pub aileron_tau: f64,
-    /// Fuselage volume VF [m³], ∫hF² dxF [m³], Munk factor k2, radius R [m], z0/R.
-    pub fuselage_volume: f64,
+    /// Fuselage: side force (CYβ)F ([`cy_beta_fuselage`], Eq. 3.66a), ∫hF² dxF [m³], Munk
+    /// factor k2, effective dihedral νeff ([`fuselage_effective_dihedral`], Eq. 3.100) [rad].
+    /// Geometry alone: an aircraft's analyses take them once (`crate::analysis::Planform`).
+    pub cy_beta_fuselage: f64,
     pub fuselage_h2_integral: f64,
     pub k2: f64,
-    pub fuselage_radius: f64,
-    pub wing_z0_over_r: f64,
+    pub fuselage_dihedral: f64,
     /// Fin: SV [m²], rV from the CG [m], hV [m], zV [m], (CYβ)V [1/rad], ∂βw/∂β, qV/q,
     /// ∂βV/∂ζ, βV/ξ.
     pub s_v: f64,
@@ -45,12 +46,12 @@ pub struct LateralGeometry {
     pub q_ratio_v: f64,
     pub rudder_tau: f64,
     pub sidewash_per_aileron: f64,
-    /// Mach number, wing sweep Λc/4 and Λc/2 [rad], taper λ, and the wing-fuselage
+    /// Mach number, wing sweep Λc/4 and Λc/2, taper λ, and the wing-fuselage
     /// aerodynamic centre behind the CG x̄/lµ — the sweep and Mach terms of
     /// [`crate::physics::swept_wing`]. Zero sweep and Mach give the lecture's estimates.
     pub mach: f64,
-    pub sweep_quarter_chord: f64,
-    pub sweep_half_chord: f64,
+    pub sweep_quarter_chord: Sweep,
+    pub sweep_half_chord: Sweep,
     pub taper: f64,
     pub x_ac_aft_of_cg: f64,
 }
@@ -147,17 +148,25 @@ pub fn croll_xi(
     croll_xi_with(
         a_anti(aspect_ratio, cl_alpha_section),
         tau,
-        eta_inner,
-        eta_outer,
+        aileron_span_factor(eta_inner, eta_outer),
     )
 }
 
+/// The span factor of Eq. (3.93), (1 − ηi²)^(3/2) − (1 − ηo²)^(3/2), of an aileron from ηi to ηo.
+pub fn aileron_span_factor(eta_inner: f64, eta_outer: f64) -> f64 {
+    (1.0 - eta_inner * eta_inner).powf(1.5) - (1.0 - eta_outer * eta_outer).max(0.0).powf(1.5)
+}
+
 /// Eq. (3.93) for a given antisymmetric slope a_anti (swept and compressible:
-/// [`crate::physics::swept_wing::Surface::antisymmetric_slope`]).
-pub fn croll_xi_with(a_anti: f64, tau: f64, eta_inner: f64, eta_outer: f64) -> f64 {
-    let span_factor =
-        (1.0 - eta_inner * eta_inner).powf(1.5) - (1.0 - eta_outer * eta_outer).max(0.0).powf(1.5);
+/// [`crate::physics::swept_wing::Surface::antisymmetric_slope`]) and span factor
+/// ([`aileron_span_factor`]).
+pub fn croll_xi_with(a_anti: f64, tau: f64, span_factor: f64) -> f64 {
     -4.0 / (3.0 * PI) * a_anti * tau * span_factor
+}
+
+/// Side force of the fuselage — Eq. (3.66a): (CYβ)F = −0.2·VF^(2/3)/S.
+pub fn cy_beta_fuselage(fuselage_volume: f64, s_ref: f64) -> f64 {
+    -0.2 * fuselage_volume.powf(2.0 / 3.0) / s_ref
 }
 
 /// Dihedral effect of the wing — Eq. (3.99): Clβ = −(4/(3π))·a_anti·ν.
@@ -240,20 +249,15 @@ impl LateralGeometry {
         let (sweep, mach) = (self.sweep_quarter_chord, self.mach);
         let roll_damping_factor = swept_wing::roll_damping_factor(&wing, sweep, mach);
         let croll_p_wing = croll_p_wing_lecture(lam, a_inf) * roll_damping_factor; // (3.92)
-        let croll_xi_wing = croll_xi_with(
-            a_anti,
-            self.aileron_tau,
-            self.aileron_inner,
-            self.aileron_outer,
-        );
+        let croll_xi_wing = croll_xi_with(a_anti, self.aileron_tau, self.aileron_span_factor);
         let lift_line = 1.0 + 2.0 * a_inf / pl;
-        let nu_eff = fuselage_effective_dihedral(self.fuselage_radius / s, self.wing_z0_over_r);
+        let nu_eff = self.fuselage_dihedral;
         let cy_zeta_fin = -self.cy_beta_v * self.rudder_tau * fin_area; // (3.67)
         LateralEstimates {
             cy_beta: Parts {
-                fuselage: -0.2 * self.fuselage_volume.powf(2.0 / 3.0) / self.s_ref, // (3.66a)
-                wing: -self.cd_p,                                                   // (3.66b)
-                fin: fin_sideslip * fin_area,                                       // (3.66c)
+                fuselage: self.cy_beta_fuselage, // (3.66a)
+                wing: -self.cd_p,                // (3.66b)
+                fin: fin_sideslip * fin_area,    // (3.66c)
             },
             croll_beta: Parts {
                 fuselage: croll_beta_dihedral_with(a_anti, nu_eff), // (3.100) as νeff in (3.99)
@@ -626,14 +630,12 @@ pub(crate) mod tests {
             cd_p: 0.008,
             cl: 0.5,
             alpha: 0.05,
-            aileron_inner: 0.6,
-            aileron_outer: 0.95,
+            aileron_span_factor: aileron_span_factor(0.6, 0.95),
             aileron_tau: 0.45,
-            fuselage_volume: 800.0,
+            cy_beta_fuselage: cy_beta_fuselage(800.0, 260.0),
             fuselage_h2_integral: 1000.0,
             k2: 0.9,
-            fuselage_radius: 2.82,
-            wing_z0_over_r: -0.5,
+            fuselage_dihedral: fuselage_effective_dihedral(2.82 / 22.42, -0.5),
             s_v: 45.2,
             r_v: 25.0,
             h_v: 8.6,
@@ -644,8 +646,8 @@ pub(crate) mod tests {
             rudder_tau: 0.5,
             sidewash_per_aileron: 0.0,
             mach: 0.0,
-            sweep_quarter_chord: 0.0,
-            sweep_half_chord: 0.0,
+            sweep_quarter_chord: Sweep::new(0.0),
+            sweep_half_chord: Sweep::new(0.0),
             taper: 1.0,
             x_ac_aft_of_cg: 0.0,
         }

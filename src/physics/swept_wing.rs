@@ -34,13 +34,43 @@ pub fn sweep_at(sweep_m: f64, m: f64, n: f64, aspect_ratio: f64, taper: f64) -> 
     (sweep_m.tan() - 4.0 / aspect_ratio * (n - m) * (1.0 - taper) / (1.0 + taper)).atan()
 }
 
+/// A sweep angle with its trigonometric functions, taken once: the sweep terms below read
+/// them for every case, and taking them again in every formula was a tenth of a case's time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sweep {
+    /// Λ [rad].
+    pub angle: f64,
+    pub sin: f64,
+    pub cos: f64,
+    pub tan: f64,
+}
+
+impl Sweep {
+    /// No sweep.
+    pub const ZERO: Sweep = Sweep {
+        angle: 0.0,
+        sin: 0.0,
+        cos: 1.0,
+        tan: 0.0,
+    };
+
+    pub fn new(angle: f64) -> Sweep {
+        Sweep {
+            angle,
+            sin: angle.sin(),
+            cos: angle.cos(),
+            tan: angle.tan(),
+        }
+    }
+}
+
 /// A lifting surface as the sweep and Mach corrections see it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Surface {
     /// Aspect ratio A (effective, for a fin with end-plate effect) [-].
     pub aspect_ratio: f64,
-    /// Half-chord sweep Λc/2 [rad].
-    pub sweep_half_chord: f64,
+    /// Half-chord sweep Λc/2.
+    pub sweep_half_chord: Sweep,
     /// Section lift slope clα at low speed [1/rad].
     pub section_slope: f64,
 }
@@ -59,7 +89,7 @@ impl Surface {
     pub fn lift_slopes<const N: usize>(&self, machs: [f64; N]) -> [f64; N] {
         let a = self.aspect_ratio;
         let kappa = self.section_slope / (2.0 * PI);
-        let t = self.sweep_half_chord.tan();
+        let t = self.sweep_half_chord.tan;
         let k = (a / kappa).powi(2);
         machs.map(|mach| {
             let b2 = 1.0 - mach * mach;
@@ -79,7 +109,7 @@ impl Surface {
     /// a_anti = πΛ/(2 + √(4 + (πΛ/CLα∞)²·(β² + tan²Λc/2))), as in DATCOM 4.1.3.2.
     pub fn antisymmetric_slope(&self, mach: f64) -> f64 {
         let pl = PI * self.aspect_ratio;
-        let t = self.sweep_half_chord.tan();
+        let t = self.sweep_half_chord.tan;
         let b2 = 1.0 - mach * mach;
         pl / (2.0 + (4.0 + (pl / self.section_slope).powi(2) * (b2 + t * t)).sqrt())
     }
@@ -103,14 +133,14 @@ pub fn lift_centroid(taper: f64) -> f64 {
 /// (test `clbeta_sweep_against_datcom_chart`). The compressibility factor K_MΛ (the chart
 /// of DATCOM 5.1.2.1) is taken as the wing's lift-slope factor CLα(M)/CLα(0), which reproduces
 /// the chart at A/cos Λ = 8 within 2 % (test `k_m_lambda_against_datcom_chart`).
-pub fn croll_beta_sweep(cl: f64, sweep_quarter_chord: f64, taper: f64, k_m_lambda: f64) -> f64 {
-    -cl * sweep_quarter_chord.tan() * lift_centroid(taper) * k_m_lambda
+pub fn croll_beta_sweep(cl: f64, sweep_quarter_chord: Sweep, taper: f64, k_m_lambda: f64) -> f64 {
+    -cl * sweep_quarter_chord.tan * lift_centroid(taper) * k_m_lambda
 }
 
 /// Toll & Queijo's sweep factor of the roll damping (NACA TN 1581):
 /// (Clp)Λ/(Clp)Λ=0 = (A + 4)·cos Λ/(A + 4 cos Λ), Λ = Λc/4.
-pub fn roll_damping_sweep_factor(aspect_ratio: f64, sweep_quarter_chord: f64) -> f64 {
-    let c = sweep_quarter_chord.cos();
+pub fn roll_damping_sweep_factor(aspect_ratio: f64, sweep_quarter_chord: Sweep) -> f64 {
+    let c = sweep_quarter_chord.cos;
     (aspect_ratio + 4.0) * c / (aspect_ratio + 4.0 * c)
 }
 
@@ -124,9 +154,9 @@ pub fn roll_damping_sweep_factor(aspect_ratio: f64, sweep_quarter_chord: f64) ->
 /// (DATCOM 7.1.2.2 maps Clp by Prandtl–Glauert, Clp = (κ/β)·f(βA/κ, Λβ); applied to the
 /// lecture's lifting-line form it overstates the growth with Mach at low βA, where lifting-line
 /// theory itself overstates the damping — by 2 at βA → 0, against slender-wing theory.)
-pub fn roll_damping_factor(wing: &Surface, sweep_quarter_chord: f64, mach: f64) -> f64 {
+pub fn roll_damping_factor(wing: &Surface, sweep_quarter_chord: Sweep, mach: f64) -> f64 {
     let unswept = Surface {
-        sweep_half_chord: 0.0,
+        sweep_half_chord: Sweep::ZERO,
         ..*wing
     };
     wing.antisymmetric_slope(mach) / unswept.antisymmetric_slope(0.0)
@@ -137,11 +167,11 @@ pub fn roll_damping_factor(wing: &Surface, sweep_quarter_chord: f64, mach: f64) 
 /// B = √(1 − M² cos²Λ), Λ = Λc/4:
 /// [1 + A(1 − B²)/(2B(AB + 2cos Λ)) + (AB + 2cos Λ)/(AB + 4cos Λ)·tan²Λ/8]
 /// / [1 + (A + 2cos Λ)/(A + 4cos Λ)·tan²Λ/8]. Exactly 1 at M = 0.
-pub fn croll_r_mach_factor(aspect_ratio: f64, sweep_quarter_chord: f64, mach: f64) -> f64 {
+pub fn croll_r_mach_factor(aspect_ratio: f64, sweep_quarter_chord: Sweep, mach: f64) -> f64 {
     let (a, c, t2) = (
         aspect_ratio,
-        sweep_quarter_chord.cos(),
-        sweep_quarter_chord.tan().powi(2),
+        sweep_quarter_chord.cos,
+        sweep_quarter_chord.tan.powi(2),
     );
     let bb = (1.0 - (mach * c).powi(2)).sqrt();
     let num = 1.0
@@ -154,8 +184,8 @@ pub fn croll_r_mach_factor(aspect_ratio: f64, sweep_quarter_chord: f64, mach: f6
 /// Rolling moment due to yaw rate from dihedral with sweep, DATCOM 7.1.2.3:
 /// ΔClr/Γ = (1/12)·πA sin Λ/(A + 4 cos Λ) per radian of dihedral (span convention);
 /// returned in the half-span convention (× 2). Zero for an unswept wing.
-pub fn croll_r_dihedral_sweep(aspect_ratio: f64, sweep_quarter_chord: f64, dihedral: f64) -> f64 {
-    let (s, c) = sweep_quarter_chord.sin_cos();
+pub fn croll_r_dihedral_sweep(aspect_ratio: f64, sweep_quarter_chord: Sweep, dihedral: f64) -> f64 {
+    let (s, c) = (sweep_quarter_chord.sin, sweep_quarter_chord.cos);
     2.0 * PI * aspect_ratio * s / (12.0 * (aspect_ratio + 4.0 * c)) * dihedral
 }
 
@@ -165,11 +195,11 @@ pub fn croll_r_dihedral_sweep(aspect_ratio: f64, sweep_quarter_chord: f64, dihed
 /// B = √(1 − M² cos²Λ), Λ = Λc/4, x̄/c̄ the wing's aerodynamic centre behind the CG.
 /// Returned as the ratio to the method's unswept, incompressible value −A/(6(A + 4)), the
 /// factor that carries the lecture's Eq. (3.105) to sweep and Mach (1 in that limit).
-pub fn cn_p_factor(aspect_ratio: f64, sweep_quarter_chord: f64, mach: f64, x_bar: f64) -> f64 {
+pub fn cn_p_factor(aspect_ratio: f64, sweep_quarter_chord: Sweep, mach: f64, x_bar: f64) -> f64 {
     let (a, c, t) = (
         aspect_ratio,
-        sweep_quarter_chord.cos(),
-        sweep_quarter_chord.tan(),
+        sweep_quarter_chord.cos,
+        sweep_quarter_chord.tan,
     );
     let bb = (1.0 - (mach * c).powi(2)).sqrt();
     let low_speed = (a + 6.0 * (a + c) * (x_bar * t / a + t * t / 12.0)) / (a + 4.0 * c);
@@ -189,8 +219,8 @@ pub struct DragPolar {
     pub cd0: f64,
     /// 1/(πΛe).
     pub k_induced: f64,
-    /// Quarter-chord sweep Λc/4 [rad].
-    pub sweep_quarter_chord: f64,
+    /// Quarter-chord sweep Λc/4.
+    pub sweep_quarter_chord: Sweep,
     /// Section thickness ratio t/c [-].
     pub thickness_ratio: f64,
     /// Aerofoil technology factor κA of the Korn equation (0.87 conventional, 0.95
@@ -202,7 +232,7 @@ impl DragPolar {
     /// Drag-divergence Mach number — Korn equation with Mason's sweep extension:
     /// MDD = κA/cosΛ − (t/c)/cos²Λ − CL/(10 cos³Λ).
     pub fn drag_divergence_mach(&self, cl: f64) -> f64 {
-        let c = self.sweep_quarter_chord.cos();
+        let c = self.sweep_quarter_chord.cos;
         self.korn_factor / c - self.thickness_ratio / (c * c) - cl / (10.0 * c * c * c)
     }
 
@@ -230,7 +260,7 @@ impl DragPolar {
     /// ∂CD/∂CL at constant M: 2 k CL + 80 (M − Mcrit)³·∂(−Mcrit)/∂CL with
     /// ∂Mcrit/∂CL = −1/(10 cos³Λ).
     pub fn cd_per_cl(&self, cl: f64, mach: f64) -> f64 {
-        let c = self.sweep_quarter_chord.cos();
+        let c = self.sweep_quarter_chord.cos;
         2.0 * self.k_induced * cl + self.cd_per_mach(cl, mach) / (10.0 * c * c * c)
     }
 }
@@ -255,7 +285,7 @@ mod tests {
         for lam in [2.0, 6.0, 10.0] {
             let s = Surface {
                 aspect_ratio: lam,
-                sweep_half_chord: 0.0,
+                sweep_half_chord: Sweep::new(0.0),
                 section_slope: 6.0,
             };
             let pl = PI * lam;
@@ -288,7 +318,7 @@ mod tests {
             let c = sweep_deg.to_radians().cos();
             let wing = Surface {
                 aspect_ratio: 8.0 * c,
-                sweep_half_chord: sweep_deg.to_radians(),
+                sweep_half_chord: Sweep::new(sweep_deg.to_radians()),
                 section_slope: 2.0 * PI,
             };
             for (m_cos, chart) in [(0.41, 1.07), (0.61, 1.19), (0.80, 1.40)] {
@@ -314,7 +344,7 @@ mod tests {
             (0.0, 8.0, 33.5, -0.00274),
         ] {
             let sweep_c4 = sweep_at(sweep_half_deg.to_radians(), 0.5, 0.25, a, taper);
-            let ours_span_per_rad = 0.5 * croll_beta_sweep(1.0, sweep_c4, taper, 1.0);
+            let ours_span_per_rad = 0.5 * croll_beta_sweep(1.0, Sweep::new(sweep_c4), taper, 1.0);
             let chart_per_rad = chart_per_deg * 180.0 / PI;
             assert!(
                 (ours_span_per_rad / chart_per_rad - 1.0).abs() < 0.15,
@@ -331,7 +361,7 @@ mod tests {
         let (a, taper, sweep) = (7.73, 0.3, 28f64.to_radians());
         let wing = Surface {
             aspect_ratio: a,
-            sweep_half_chord: sweep_at(sweep, 0.25, 0.5, a, taper),
+            sweep_half_chord: Sweep::new(sweep_at(sweep, 0.25, 0.5, a, taper)),
             section_slope: 2.0 * PI,
         };
         let dihedral = crate::physics::lateral::croll_beta_dihedral_with(
@@ -343,7 +373,7 @@ mod tests {
             (unswept + 0.14).abs() < 0.01,
             "lecture's dihedral term {unswept}"
         );
-        let total = dihedral + croll_beta_sweep(0.36, sweep, taper, 1.0);
+        let total = dihedral + croll_beta_sweep(0.36, Sweep::new(sweep), taper, 1.0);
         assert!((total / -0.23 - 1.0).abs() < 0.10, "wing Clβ {total}");
     }
 
@@ -355,14 +385,14 @@ mod tests {
         let (a, taper) = (6.96, 0.25);
         let wing = Surface {
             aspect_ratio: a,
-            sweep_half_chord: sweep_at(37.5f64.to_radians(), 0.25, 0.5, a, taper),
+            sweep_half_chord: Sweep::new(sweep_at(37.5f64.to_radians(), 0.25, 0.5, a, taper)),
             section_slope: 0.95 * 2.0 * PI,
         };
         let rise = wing.lift_slope(0.90) / wing.lift_slope(0.65);
         assert!((rise / 1.25 - 1.0).abs() < 0.08, "rise {rise}");
         for sweep_deg in [0.0_f64, 20.0, 40.0, 60.0] {
             let w = Surface {
-                sweep_half_chord: sweep_deg.to_radians(),
+                sweep_half_chord: Sweep::new(sweep_deg.to_radians()),
                 ..wing
             };
             let slopes: Vec<f64> = (0..18).map(|i| w.lift_slope(0.05 * i as f64)).collect();
@@ -375,24 +405,24 @@ mod tests {
         for a in [3.0, 7.0, 12.0] {
             let wing = Surface {
                 aspect_ratio: a,
-                sweep_half_chord: 0.0,
+                sweep_half_chord: Sweep::new(0.0),
                 section_slope: 6.0,
             };
-            assert!((roll_damping_factor(&wing, 0.0, 0.0) - 1.0).abs() < 1e-15);
-            assert!((croll_r_mach_factor(a, 0.0, 0.0) - 1.0).abs() < 1e-15);
-            assert!((cn_p_factor(a, 0.0, 0.0, 0.3) - 1.0).abs() < 1e-14);
-            assert_eq!(croll_r_dihedral_sweep(a, 0.0, 0.1), 0.0);
-            assert_eq!(croll_beta_sweep(0.5, 0.0, 0.5, 1.0), 0.0);
+            assert!((roll_damping_factor(&wing, Sweep::new(0.0), 0.0) - 1.0).abs() < 1e-15);
+            assert!((croll_r_mach_factor(a, Sweep::new(0.0), 0.0) - 1.0).abs() < 1e-15);
+            assert!((cn_p_factor(a, Sweep::new(0.0), 0.0, 0.3) - 1.0).abs() < 1e-14);
+            assert_eq!(croll_r_dihedral_sweep(a, Sweep::new(0.0), 0.1), 0.0);
+            assert_eq!(croll_beta_sweep(0.5, Sweep::new(0.0), 0.5, 1.0), 0.0);
             // sweep lowers the roll damping (Toll & Queijo), Mach raises it
             let swept = Surface {
-                sweep_half_chord: 0.5,
+                sweep_half_chord: Sweep::new(0.5),
                 ..wing
             };
-            assert!(roll_damping_factor(&swept, 0.55, 0.0) < 1.0);
-            assert!(roll_damping_factor(&wing, 0.0, 0.7) > 1.0);
+            assert!(roll_damping_factor(&swept, Sweep::new(0.55), 0.0) < 1.0);
+            assert!(roll_damping_factor(&wing, Sweep::new(0.0), 0.7) > 1.0);
         }
         // Lifting-line limit Λ → ∞ of the roll-damping sweep factor: cos Λ (strip theory).
-        assert!((roll_damping_sweep_factor(1e9, 0.6) - 0.6f64.cos()).abs() < 1e-6);
+        assert!((roll_damping_sweep_factor(1e9, Sweep::new(0.6)) - 0.6f64.cos()).abs() < 1e-6);
         // Schrenk centroid between the elliptic 4/(3π) and the rectangle's 1/2
         assert!(lift_centroid(1.0) > 4.0 / (3.0 * PI) && lift_centroid(1.0) < 0.5);
     }
@@ -408,7 +438,7 @@ mod tests {
         let p = DragPolar {
             cd0: 0.02,
             k_induced: 0.05,
-            sweep_quarter_chord: 28f64.to_radians(),
+            sweep_quarter_chord: Sweep::new(28f64.to_radians()),
             thickness_ratio: 0.105,
             korn_factor: 0.95,
         };

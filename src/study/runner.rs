@@ -157,14 +157,17 @@ pub fn evaluate(
     case_id: u64,
     idx: &mut [usize],
 ) -> std::result::Result<Analysis, Failure> {
-    evaluate_with(study, work, case_id, idx, true)
+    let mut planform = crate::analysis::Planform::of(work);
+    evaluate_with(study, work, &mut planform, case_id, idx, true)
 }
 
 /// As [`evaluate`]; `warnings = false` skips the warning texts (the runner asks for them only
-/// when the `warnings` column is written).
+/// when the `warnings` column is written). `planform` is the working copy's geometry-only part
+/// of the analysis, taken again only when the case changes it.
 pub fn evaluate_with(
     study: &Study,
     work: &mut Aircraft,
+    planform: &mut crate::analysis::Planform,
     case_id: u64,
     idx: &mut [usize],
     warnings: bool,
@@ -175,7 +178,8 @@ pub fn evaluate_with(
         speed: work.flight.speed,
         altitude: work.flight.altitude,
     };
-    crate::analysis::analyze_with(work, cond, warnings)
+    planform.update(work);
+    crate::analysis::analyze_on(work, planform, cond, warnings)
 }
 
 struct Shared<'a> {
@@ -301,6 +305,7 @@ pub fn sample_cost(
     // bytes of the row groups and those of the rest of the file (header and footer).
     let encode = |cases: &mut dyn Iterator<Item = u64>| -> Result<(u64, u64, u64)> {
         let mut work = base.clone();
+        let mut planform = crate::analysis::Planform::of(&work);
         let mut idx = vec![0usize; study.axes.len()];
         let mut rows = Rows::new(
             &cols,
@@ -315,7 +320,7 @@ pub fn sample_cost(
         let mut failed = 0;
         let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
         for case in cases {
-            let result = evaluate_with(study, &mut work, case, &mut idx, warnings);
+            let result = evaluate_with(study, &mut work, &mut planform, case, &mut idx, warnings);
             axis_values.clear();
             axis_values.extend(study.axes.iter().zip(&idx).map(|(a, &k)| &a.values[k]));
             let status = push_case(&mut rows, &work, case, &result, &axis_values);
@@ -433,6 +438,7 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
     let first = chunk * study.chunk_size;
     let last = (first + study.chunk_size).min(study.case_count());
     let mut work = sh.base.clone();
+    let mut planform = crate::analysis::Planform::of(&work);
     let mut idx = vec![0usize; study.axes.len()];
     let mut parts: BTreeMap<usize, Part> = BTreeMap::new();
     let mut counts = [0u64; STATUSES.len()];
@@ -441,7 +447,7 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
         if sh.stop.load(Ordering::Relaxed) {
             return Err(Error::Domain("interrupted".into()));
         }
-        let result = evaluate_with(study, &mut work, case, &mut idx, sh.warnings);
+        let result = evaluate_with(study, &mut work, &mut planform, case, &mut idx, sh.warnings);
         let key = study.partition_by.map_or(0, |p| idx[p]);
         let part = match parts.entry(key) {
             std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),

@@ -7,7 +7,7 @@
 use super::roots::brent_bracketed;
 use crate::aircraft::Aircraft;
 use crate::aircraft::setter::AxisValue;
-use crate::analysis::{Condition, LateralPoint, lateral_at};
+use crate::analysis::{Condition, LateralPoint, Planform, lateral_on};
 use crate::study::Study;
 
 /// Which boundary a point lies on.
@@ -94,11 +94,13 @@ pub fn line_axes(study: &Study) -> Vec<usize> {
 
 /// Evaluates the lateral results of the aircraft at the axis values of `idx`, with axis `line`
 /// set to `x`, on the working copy `work` (every axis is set, so a copy serves any number of
-/// evaluations). [`lateral_at`] computes them with the functions of the full analysis that
+/// evaluations; `planform` is its geometry-only part, taken again only when `x` changes it).
+/// [`crate::analysis::lateral_at`] computes them with the functions of the full analysis that
 /// wrote the results table, so the grid ends of a bracket and the model agree exactly.
 fn evaluate_at(
     study: &Study,
     work: &mut Aircraft,
+    planform: &mut Planform,
     idx: &[usize],
     line: usize,
     x: f64,
@@ -106,8 +108,10 @@ fn evaluate_at(
     study
         .apply_case(work, idx, Some((line, &AxisValue::Number(x))))
         .ok()?;
-    lateral_at(
+    planform.update(work);
+    lateral_on(
         work,
+        planform,
         Condition {
             speed: work.flight.speed,
             altitude: work.flight.altitude,
@@ -162,6 +166,7 @@ pub fn boundary_points(
             .into_par_iter()
             .map(|b| {
                 let mut work = base.clone();
+                let mut planform = Planform::of(&work);
                 let mut idx = vec![0usize; study.axes.len()];
                 let mut points = Vec::new();
                 for case in b * BLOCK..((b + 1) * BLOCK).min(n) {
@@ -197,7 +202,14 @@ pub fn boundary_points(
                         // Brent's method shrinks it many times over; across a jump it stalls
                         // from the first step on.
                         let mut best = [f64::INFINITY; MAX_EVALS + 1];
-                        let f = |x: f64| match evaluate_at(study, &mut work, &idx, line, x) {
+                        let f = |x: f64| match evaluate_at(
+                            study,
+                            &mut work,
+                            &mut planform,
+                            &idx,
+                            line,
+                            x,
+                        ) {
                             Some(a) => {
                                 let v = boundary.value(&a);
                                 seen.push((x, v, -a.derivatives.croll_beta, a.derivatives.cn_beta));
@@ -224,7 +236,7 @@ pub fn boundary_points(
                         let at_root = match seen.iter().find(|p| p.0 == root) {
                             Some(&(_, v, _, _)) if v.abs() > 1e-3 * f0.abs().max(f1.abs()) => None,
                             Some(&(_, _, mcb, cnb)) => Some((mcb, cnb)),
-                            None => evaluate_at(study, &mut work, &idx, line, root)
+                            None => evaluate_at(study, &mut work, &mut planform, &idx, line, root)
                                 .map(|a| (-a.derivatives.croll_beta, a.derivatives.cn_beta)),
                         };
                         if let Some((minus_croll_beta, cn_beta)) = at_root {

@@ -296,3 +296,63 @@ fn a300_cruise_derivatives_within_the_published_spread_of_its_class() {
         a.lateral.cy_beta
     );
 }
+
+/// A planform carried from case to case (as the study runner and the boundary refinement do)
+/// gives exactly the analysis of a fresh one, also when a case changes the geometry it is made
+/// of: every variant below changes one of its inputs, or none (CG, speed). Fails if
+/// `Planform::update` misses an input.
+#[test]
+fn planform_carried_across_cases_equals_a_fresh_one() {
+    use stabsweep::analysis::{Planform, analyze_on, lateral_at, lateral_on};
+    let text = aircraft_text("a300.toml");
+    let variants: &[&[&str]] = &[
+        &[],
+        &["cg.x_over_mac=0.4"],
+        &["wing.sweep_quarter_chord_deg=35"],
+        &["wing.taper_ratio=0.5"],
+        &["wing.span=50"],
+        &["wing.area=300"],
+        &["wing.section_lift_slope=6.0"],
+        &["horizontal_tail.aspect_ratio=5.0"],
+        &[
+            "horizontal_tail.aspect_ratio=5.0",
+            "horizontal_tail.sweep_half_chord_deg=20",
+        ],
+        &["vertical_tail.aspect_ratio=1.6"],
+        &[
+            "vertical_tail.aspect_ratio=1.6",
+            "vertical_tail.sweep_half_chord_deg=40",
+        ],
+        &["fuselage.length=60"],
+        &["fuselage.max_height=6.5"],
+        &["fuselage.max_width=6.0"],
+        &["fuselage.k2=0.8"],
+        &["wing.z0_over_r=0.5"],
+        &["wing.aileron_inner_station=0.5"],
+        &["wing.aileron_outer_station=0.9"],
+        &["flight.climb_angle_deg=3"],
+        &[],
+    ];
+    let json = |a: &Analysis| serde_json::to_string(a).unwrap();
+    let mut pf = Planform::of(&load(&text, &[]));
+    for (k, o) in variants.iter().enumerate() {
+        let ac = load(&text, o);
+        let cond = Condition {
+            speed: 120.0 + 5.0 * k as f64,
+            altitude: 3000.0,
+        };
+        pf.update(&ac);
+        assert_eq!(pf, Planform::of(&ac), "{o:?}");
+        let fresh = analyze_at(&ac, cond).unwrap();
+        assert_eq!(
+            json(&analyze_on(&ac, &pf, cond, true).unwrap()),
+            json(&fresh),
+            "{o:?}"
+        );
+        let (a, b) = (
+            lateral_on(&ac, &pf, cond).unwrap(),
+            lateral_at(&ac, cond).unwrap(),
+        );
+        assert_eq!(a.derivatives, b.derivatives, "{o:?}");
+    }
+}
