@@ -672,6 +672,11 @@ impl LateralPoint {
     pub fn modes(&self) -> Option<crate::physics::modes::LateralModes> {
         crate::physics::modes::lateral_modes(&self.inputs.model().a, self.inputs.v0)
     }
+
+    /// The exact Dutch-roll mode alone, as [`LateralPoint::modes`] gives it.
+    pub fn dutch_roll(&self) -> Option<crate::physics::modes::Mode> {
+        crate::physics::modes::dutch_roll_mode(&self.inputs.model().a, self.inputs.v0)
+    }
 }
 
 pub fn lateral_at(ac: &Aircraft, cond: Condition) -> Result<LateralPoint, Failure> {

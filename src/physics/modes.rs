@@ -335,6 +335,80 @@ fn phi_over_beta(a: &Mat4, lambda: C64) -> Option<f64> {
 
 /// Modes of the lateral state matrix (states β, p, r, Φ).
 pub fn lateral_modes(a: &Mat4, v0: f64) -> Option<LateralModes> {
+    let id = identify_lateral(a, v0)?;
+    let (p, dr, [ri, si]) = (id.poles, id.dutch_roll, id.roll_spiral);
+    let coupled = p[ri].im != 0.0;
+    let dutch_roll = id.dutch_roll_mode();
+    let (mut roll, mut spiral) = if coupled {
+        let pair = Mode::from_poles(&[p[ri], p[si]]);
+        (pair, pair)
+    } else {
+        (Mode::from_poles(&[p[ri]]), Mode::from_poles(&[p[si]]))
+    };
+    roll.ambiguous = id.ambiguous;
+    spiral.ambiguous = id.ambiguous;
+    let dr_up = if p[dr[0]].im >= 0.0 {
+        p[dr[0]]
+    } else {
+        p[dr[1]]
+    };
+    let (dr_a, roll_a, spiral_a) = (id.dutch_roll_approx, id.roll_approx, id.spiral_approx);
+    let roll_spiral_a = if roll_a.im != 0.0 {
+        let m = Mode::from_poles(&[roll_a, spiral_a]);
+        (m, m)
+    } else {
+        (Mode::from_poles(&[roll_a]), Mode::from_poles(&[spiral_a]))
+    };
+    Some(LateralModes {
+        poles: p,
+        method: id.method,
+        dutch_roll,
+        roll,
+        spiral,
+        roll_spiral_coupled: coupled,
+        dutch_roll_approx: Mode::from_poles(&dr_a),
+        roll_approx: roll_spiral_a.0,
+        spiral_approx: roll_spiral_a.1,
+        dutch_roll_phi_over_beta: if dutch_roll.oscillatory {
+            phi_over_beta(a, dr_up)
+        } else {
+            None
+        },
+    })
+}
+
+/// The exact Dutch-roll mode of [`lateral_modes`] alone — the same identification, without
+/// the other modes, the approximations' modes and |Φ/β|: for root finding on the Dutch-roll
+/// stability boundary, where only this mode is asked for.
+pub fn dutch_roll_mode(a: &Mat4, v0: f64) -> Option<Mode> {
+    Some(identify_lateral(a, v0)?.dutch_roll_mode())
+}
+
+/// The lateral poles and which of them is which mode.
+struct LateralIdentity {
+    poles: [C64; 4],
+    method: eigen::Method,
+    /// Indices into `poles`: the Dutch-roll pair, then roll and spiral.
+    dutch_roll: [usize; 2],
+    roll_spiral: [usize; 2],
+    ambiguous: bool,
+    dutch_roll_approx: [C64; 2],
+    roll_approx: C64,
+    spiral_approx: C64,
+}
+
+impl LateralIdentity {
+    fn dutch_roll_mode(&self) -> Mode {
+        let [d0, d1] = self.dutch_roll;
+        let mut m = Mode::from_poles(&[self.poles[d0], self.poles[d1]]);
+        m.ambiguous = self.ambiguous;
+        m
+    }
+}
+
+/// Assigns the eigenvalues of the Eq. (4.50) matrix to the Dutch roll, roll and spiral: the
+/// assignment closest to the approximations (4.53–4.57), a pair for the Dutch roll.
+fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
     let (p, method) = eigen::eigenvalues(a)?;
     let dr_a = dutch_roll_approx(a);
     let [roll_a, spiral_a] = roll_spiral_approx(a, v0);
@@ -359,45 +433,17 @@ pub fn lateral_modes(a: &Mat4, v0: f64) -> Option<LateralModes> {
             options.push(c, dr, [ri, si]);
         }
     }
-    let (best, dr, [ri, si]) = options.best()?;
+    let (best, dr, roll_spiral) = options.best()?;
     let ambiguous = best > 1.5 || options.runner_up(dr).is_some_and(|c| c < 1.5 * best + 0.05);
-    let coupled = p[ri].im != 0.0;
-    let mut dutch_roll = Mode::from_poles(&[p[dr[0]], p[dr[1]]]);
-    let (mut roll, mut spiral) = if coupled {
-        let pair = Mode::from_poles(&[p[ri], p[si]]);
-        (pair, pair)
-    } else {
-        (Mode::from_poles(&[p[ri]]), Mode::from_poles(&[p[si]]))
-    };
-    dutch_roll.ambiguous = ambiguous;
-    roll.ambiguous = ambiguous;
-    spiral.ambiguous = ambiguous;
-    let dr_up = if p[dr[0]].im >= 0.0 {
-        p[dr[0]]
-    } else {
-        p[dr[1]]
-    };
-    let roll_spiral_a = if roll_a.im != 0.0 {
-        let m = Mode::from_poles(&[roll_a, spiral_a]);
-        (m, m)
-    } else {
-        (Mode::from_poles(&[roll_a]), Mode::from_poles(&[spiral_a]))
-    };
-    Some(LateralModes {
+    Some(LateralIdentity {
         poles: p,
         method,
-        dutch_roll,
-        roll,
-        spiral,
-        roll_spiral_coupled: coupled,
-        dutch_roll_approx: Mode::from_poles(&dr_a),
-        roll_approx: roll_spiral_a.0,
-        spiral_approx: roll_spiral_a.1,
-        dutch_roll_phi_over_beta: if dutch_roll.oscillatory {
-            phi_over_beta(a, dr_up)
-        } else {
-            None
-        },
+        dutch_roll: dr,
+        roll_spiral,
+        ambiguous,
+        dutch_roll_approx: dr_a,
+        roll_approx: roll_a,
+        spiral_approx: spiral_a,
     })
 }
 

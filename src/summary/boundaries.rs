@@ -31,10 +31,9 @@ impl Boundary {
             Boundary::Spiral => p.spiral_criterion,
             // The real part −D·ω0 of the pair, as the results table gives it.
             Boundary::DutchRoll => {
-                let Some(modes) = p.modes() else {
+                let Some(m) = p.dutch_roll() else {
                     return f64::NAN;
                 };
-                let m = &modes.dutch_roll;
                 match (m.damping, m.omega0) {
                     (Some(d), Some(w)) => -d * w,
                     _ => f64::NAN,
