@@ -360,6 +360,8 @@ pub struct Rows {
     texts: Vec<(Text, StringBuilder)>,
     slots: Vec<Slot>,
     scratch: String,
+    /// Rows per batch: the builders are made again at this capacity after each batch.
+    capacity: usize,
 }
 
 use super::fields::{Flag, Level, Num, Text};
@@ -387,6 +389,7 @@ impl Rows {
             texts: Vec::new(),
             slots: vec![Slot::CaseId, Slot::Status, Slot::Reason],
             scratch: String::new(),
+            capacity,
         };
         let stored_axes = (0..n_axes).filter(|i| Some(*i) != skip_axis);
         for (axis, c) in stored_axes.zip(cols.iter().skip(3)) {
@@ -494,24 +497,49 @@ impl Rows {
         self.len() == 0
     }
 
-    /// Finishes the collected rows into a record batch (the builders are reset).
+    /// Finishes the collected rows into a record batch. Each builder is replaced by a new one
+    /// of the batch's capacity: a finished arrow builder starts again from nothing and grew by
+    /// doubling, copying every column about ten times a batch.
     pub fn finish(&mut self) -> Result<RecordBatch, arrow_schema::ArrowError> {
+        let n = self.capacity;
+        fn renew<B>(b: &mut B, fresh: B) -> B {
+            std::mem::replace(b, fresh)
+        }
         let arrays: Vec<ArrayRef> = self
             .slots
             .iter()
             .map(|slot| -> ArrayRef {
                 match *slot {
-                    Slot::CaseId => Arc::new(self.case_id.finish()),
-                    Slot::Status => Arc::new(self.status.finish()),
-                    Slot::Reason => Arc::new(self.reason.finish()),
+                    Slot::CaseId => {
+                        Arc::new(renew(&mut self.case_id, UInt64Builder::with_capacity(n)).finish())
+                    }
+                    Slot::Status => Arc::new(
+                        renew(&mut self.status, StringBuilder::with_capacity(n, n * 2)).finish(),
+                    ),
+                    Slot::Reason => Arc::new(
+                        renew(&mut self.reason, StringBuilder::with_capacity(n, n)).finish(),
+                    ),
                     Slot::Axis(k) => match &mut self.axes[k].1 {
-                        AxisBuilder::F64(b) => Arc::new(b.finish()),
-                        AxisBuilder::Str(b) => Arc::new(b.finish()),
+                        AxisBuilder::F64(b) => {
+                            Arc::new(renew(b, Float64Builder::with_capacity(n)).finish())
+                        }
+                        AxisBuilder::Str(b) => {
+                            Arc::new(renew(b, StringBuilder::with_capacity(n, 0)).finish())
+                        }
                     },
-                    Slot::Num(k) => Arc::new(self.nums[k].1.finish()),
-                    Slot::Level(k) => Arc::new(self.levels[k].1.finish()),
-                    Slot::Bool(k) => Arc::new(self.bools[k].1.finish()),
-                    Slot::Text(k) => Arc::new(self.texts[k].1.finish()),
+                    Slot::Num(k) => Arc::new(
+                        renew(&mut self.nums[k].1, Float64Builder::with_capacity(n)).finish(),
+                    ),
+                    Slot::Level(k) => Arc::new(
+                        renew(&mut self.levels[k].1, UInt8Builder::with_capacity(n)).finish(),
+                    ),
+                    Slot::Bool(k) => Arc::new(
+                        renew(&mut self.bools[k].1, BooleanBuilder::with_capacity(n)).finish(),
+                    ),
+                    Slot::Text(k) => Arc::new(
+                        renew(&mut self.texts[k].1, StringBuilder::with_capacity(n, n * 8))
+                            .finish(),
+                    ),
                 }
             })
             .collect();
