@@ -132,7 +132,7 @@ pub struct Analysis {
     #[serde(flatten)]
     pub dynamics: crate::dynamic_analysis::DynamicsColumns,
     /// Derivatives taken from the file instead of estimated.
-    pub given_derivatives: Vec<String>,
+    pub given_derivatives: Vec<&'static str>,
     /// Results outside the usual range, in words.
     pub warnings: Vec<String>,
 }
@@ -1118,8 +1118,8 @@ pub fn analyze_on(
 }
 
 /// Names of the derivatives the file gave (the `Some` fields of the given set).
-fn given_names(g: &crate::aircraft::GivenDerivatives) -> Vec<String> {
-    g.present_keys().into_iter().map(String::from).collect()
+fn given_names(g: &crate::aircraft::GivenDerivatives) -> Vec<&'static str> {
+    g.present_keys()
 }
 
 /// Given lateral derivatives over a base set (estimates in the same axes).

@@ -111,12 +111,12 @@ fn dynamics_scalar(name: &str) -> Option<Getter> {
 }
 
 /// A list of texts as one `; `-separated text.
-fn join(items: &[String], s: &mut String) {
+fn join<T: AsRef<str>>(items: &[T], s: &mut String) {
     for (i, t) in items.iter().enumerate() {
         if i > 0 {
             s.push_str("; ");
         }
-        s.push_str(t);
+        s.push_str(t.as_ref());
     }
 }
 
