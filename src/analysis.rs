@@ -535,7 +535,14 @@ impl Trimmed {
     }
 }
 
-fn trimmed(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<Trimmed, Failure> {
+/// `neighbours = false` leaves out the aerodynamics at Mach ± δ (`aero_neighbours` are then
+/// `aero` itself): the lateral results alone do not use them.
+fn trimmed(
+    ac: &Aircraft,
+    pf: &Planform,
+    cond: Condition,
+    neighbours: bool,
+) -> Result<Trimmed, Failure> {
     let atm = atmosphere::isa(cond.altitude).map_err(|message| Failure::OutOfRange {
         key: "flight.altitude",
         message,
@@ -554,7 +561,12 @@ fn trimmed(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<Trimmed, Fai
         });
     }
     let step = Trimmed::mach_step(mach);
-    let [aero, below, above] = aerodynamics_at(ac, pf, [mach, mach - step, mach + step]);
+    let [aero, below, above] = if neighbours {
+        aerodynamics_at(ac, pf, [mach, mach - step, mach + step])
+    } else {
+        let [aero] = aerodynamics_at(ac, pf, [mach]);
+        [aero; 3]
+    };
     let (s, l_mu) = (ac.wing.area, ac.wing.mac);
     let x_cg = ac.cg.x_over_mac;
     let given = &ac.derivatives;
@@ -685,7 +697,7 @@ pub fn lateral_at(ac: &Aircraft, cond: Condition) -> Result<LateralPoint, Failur
 
 /// [`lateral_at`] on the aircraft's [`Planform`] (kept up to date by the caller).
 pub fn lateral_on(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<LateralPoint, Failure> {
-    let t = trimmed(ac, pf, cond)?;
+    let t = trimmed(ac, pf, cond, false)?;
     let ld = lateral_derivatives(ac, pf, &t).ld;
     let gamma0 = ac.flight.climb_angle_deg;
     Ok(LateralPoint {
@@ -718,7 +730,7 @@ pub fn analyze_on(
     cond: Condition,
     with_warnings: bool,
 ) -> Result<Analysis, Failure> {
-    let t = trimmed(ac, pf, cond)?;
+    let t = trimmed(ac, pf, cond, true)?;
     let Trimmed {
         atm,
         rho,
