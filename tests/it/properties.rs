@@ -202,7 +202,7 @@ fn prop_given_derivative_replaces_estimate() {
             };
             let got = json[name].as_f64().unwrap();
             prop_assert!((got - value * factor).abs() < 1e-12, "{name}: {got} vs {}", value * factor);
-            prop_assert!(a.given_derivatives.iter().any(|g| g == name));
+            prop_assert!(a.given_derivatives.contains(&name));
             if name == "cm_alpha" {
                 // The static margin follows the given Cmα: σ = −Cmα/CLα (Eq. 3.18).
                 prop_assert!((a.static_margin + value / a.cl_alpha).abs() < 1e-12);
