@@ -4,11 +4,14 @@
 //!
 //! `dynamics_case`: trim + both linear models + eigenvalues + mode identification + levels
 //! (the issue-3 target: ≤ 2 µs). `analyze_case`: the whole chapter-3 + chapter-4 analysis of
-//! one case, as `analyze --json` computes it (without printing). `lateral_point`: one
-//! evaluation of the stability-boundary refinement. `eigen_*`: one 4×4 matrix.
+//! one case, as `analyze --json` computes it (without printing); `analyze_on_planform`: the
+//! same on a kept [`Planform`], as the study runner computes every case; `planform`: taking
+//! the planform itself. `lateral_point`: one evaluation of the stability-boundary refinement
+//! (on a kept planform, the Dutch-roll mode alone, as the refinement does it). `eigen_*`: one
+//! 4×4 matrix.
 
 use divan::{Bencher, black_box};
-use stabsweep::analysis::{Condition, analyze};
+use stabsweep::analysis::{Condition, Planform, analyze, analyze_on, lateral_on};
 use stabsweep::dynamic_analysis::{Basis, dynamics, inputs};
 use stabsweep::physics::eigen;
 use stabsweep::physics::longitudinal::{TrimDerivatives, trim};
@@ -61,14 +64,28 @@ fn analyze_case(b: Bencher) {
     b.bench(|| analyze(black_box(&ac), black_box(COND)));
 }
 
+#[divan::bench]
+fn analyze_on_planform(b: Bencher) {
+    let ac = a300();
+    let pf = Planform::of(&ac);
+    b.bench(|| analyze_on(black_box(&ac), black_box(&pf), black_box(COND), false));
+}
+
+#[divan::bench]
+fn planform(b: Bencher) {
+    let ac = a300();
+    b.bench(|| Planform::of(black_box(&ac)));
+}
+
 /// One evaluation of the stability-boundary refinement: the lateral part of the analysis
-/// (`lateral_at`) and the lateral modes, which give the Dutch-roll criterion.
+/// (`lateral_on`) and the Dutch-roll mode, which gives the Dutch-roll criterion.
 #[divan::bench]
 fn lateral_point(b: Bencher) {
     let ac = a300();
+    let pf = Planform::of(&ac);
     b.bench(|| {
-        let p = stabsweep::analysis::lateral_at(black_box(&ac), black_box(COND)).unwrap();
-        (p.spiral_criterion, p.modes())
+        let p = lateral_on(black_box(&ac), black_box(&pf), black_box(COND)).unwrap();
+        (p.spiral_criterion, p.dutch_roll())
     });
 }
 
