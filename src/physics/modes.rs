@@ -407,7 +407,7 @@ impl LateralIdentity {
 }
 
 /// Assigns the eigenvalues of the Eq. (4.50) matrix to the Dutch roll, roll and spiral: the
-/// assignment closest to the approximations (4.53–4.57), a pair for the Dutch roll.
+/// assignment closest to the approximations (Eqs. 4.52, 4.56–4.57), a pair for the Dutch roll.
 fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
     let (p, method) = eigen::eigenvalues(a)?;
     let dr_a = dutch_roll_approx(a);
