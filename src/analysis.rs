@@ -256,8 +256,8 @@ impl PlanformScalars {
 /// their slopes at M = 0; the quarter-chord sweep's trigonometry; the fuselage and aileron
 /// terms of the lateral estimates. A study's cases usually share it (its usual axes — CG,
 /// tail size, dihedral, speed, altitude — leave it alone), so the runner keeps one per worker
-/// and [`Planform::update`]s it: taken again for every case, these terms were about a
-/// twentieth of a case's time.
+/// and [`Planform::update`]s it: taking it costs 0.26 µs, a ninth of a case's analysis
+/// (benches `planform` and `analyze_on_planform`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Planform {
     inputs: PlanformInputs,

@@ -35,7 +35,8 @@ pub fn sweep_at(sweep_m: f64, m: f64, n: f64, aspect_ratio: f64, taper: f64) -> 
 }
 
 /// A sweep angle with its trigonometric functions, taken once: the sweep terms below read
-/// them for every case, and taking them again in every formula was a tenth of a case's time.
+/// them for every case, and taking them again in every formula (tan and atan alone) was 3 %
+/// of a study run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sweep {
     /// Λ [rad].
