@@ -5,13 +5,16 @@
 //! `dynamics_case`: trim + both linear models + eigenvalues + mode identification + levels
 //! (the issue-3 target: ≤ 2 µs). `analyze_case`: the whole chapter-3 + chapter-4 analysis of
 //! one case, as `analyze --json` computes it (without printing); `analyze_on_planform`: the
-//! same on a kept [`Planform`], as the study runner computes every case; `planform`: taking
+//! same on a kept [`Planform`]; `analyze_into_record`: the same written into a kept record, as
+//! the study runner computes every case; `planform`: taking
 //! the planform itself. `lateral_point`: one evaluation of the stability-boundary refinement
 //! (on a kept planform, the Dutch-roll mode alone, as the refinement does it). `eigen_*`: one
 //! 4×4 matrix.
 
 use divan::{Bencher, black_box};
-use stabsweep::analysis::{Condition, Planform, analyze, analyze_on, lateral_on};
+use stabsweep::analysis::{
+    Analysis, Condition, Planform, analyze, analyze_into, analyze_on, lateral_on,
+};
 use stabsweep::dynamic_analysis::{Basis, dynamics, inputs};
 use stabsweep::physics::eigen;
 use stabsweep::physics::longitudinal::{TrimDerivatives, trim};
@@ -69,6 +72,23 @@ fn analyze_on_planform(b: Bencher) {
     let ac = a300();
     let pf = Planform::of(&ac);
     b.bench(|| analyze_on(black_box(&ac), black_box(&pf), black_box(COND), false));
+}
+
+#[divan::bench]
+fn analyze_into_record(b: Bencher) {
+    let ac = a300();
+    let pf = Planform::of(&ac);
+    let mut record = Analysis::default();
+    b.bench_local(|| {
+        analyze_into(
+            black_box(&ac),
+            black_box(&pf),
+            black_box(COND),
+            false,
+            &mut record,
+        )
+        .is_ok()
+    });
 }
 
 #[divan::bench]

@@ -26,7 +26,7 @@ pub struct Condition {
 
 /// Every result of [`analyze`]. `None` (JSON `null`) where a quantity does not exist for this
 /// aircraft or condition (no trim speed, single engine, rigid wing, singular equations).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Analysis {
     // Condition
     pub speed: f64,
@@ -140,7 +140,7 @@ pub struct Analysis {
 macro_rules! component_columns {
     ($( $d:ident => $f:ident, $w:ident, $v:ident; )*) => {
         /// Fuselage, wing and fin parts of each lateral derivative estimate.
-        #[derive(Debug, Clone, PartialEq, Serialize)]
+        #[derive(Debug, Clone, PartialEq, Default, Serialize)]
         pub struct ComponentColumns { $( pub $f: f64, pub $w: f64, pub $v: f64, )* }
         impl ComponentColumns {
             fn from(e: &lateral::LateralEstimates) -> Self {
@@ -730,6 +730,22 @@ pub fn analyze_on(
     cond: Condition,
     with_warnings: bool,
 ) -> Result<Analysis, Failure> {
+    let mut out = Analysis::default();
+    analyze_into(ac, pf, cond, with_warnings, &mut out)?;
+    Ok(out)
+}
+
+/// As [`analyze_on`], written into `out`, which the caller keeps from case to case (the study
+/// runner, one per worker): every field is set, so nothing of the previous case remains. Built
+/// and returned by value, the 3.5 KB record and its dynamics were copied on the way (5 % of a
+/// run in `memmove`). On `Err`, `out` is partly written and means nothing.
+pub fn analyze_into(
+    ac: &Aircraft,
+    pf: &Planform,
+    cond: Condition,
+    with_warnings: bool,
+    out: &mut Analysis,
+) -> Result<(), Failure> {
     let t = trimmed(ac, pf, cond, true)?;
     let Trimmed {
         atm,
@@ -751,9 +767,12 @@ pub fn analyze_on(
     let weight = ac.mass.mass * G0;
     let x_cg = ac.cg.x_over_mac;
     let given = &ac.derivatives;
+    // The previous case's list is reused (cleared): no allocation once it has grown.
+    let mut list = std::mem::take(&mut out.warnings);
+    list.clear();
     let mut warnings = Warnings {
         on: with_warnings,
-        list: Vec::new(),
+        list,
     };
 
     // ---- Longitudinal (the estimates, given values and trim are in `trimmed`).
@@ -992,8 +1011,9 @@ pub fn analyze_on(
         lat: ld,
     };
     let dyn_inputs = crate::dynamic_analysis::inputs(ac, &basis);
-    let dynamics = crate::dynamic_analysis::dynamics(&dyn_inputs)
+    crate::dynamic_analysis::dynamics_into(&dyn_inputs, &mut out.dynamics)
         .ok_or_else(|| Failure::Failed("linear model is not finite (check the inputs)".into()))?;
+    let dynamics = &out.dynamics;
     for (name, mc) in ["short period", "phugoid", "Dutch roll", "roll", "spiral"]
         .iter()
         .zip(&dynamics.modes)
@@ -1019,114 +1039,112 @@ pub fn analyze_on(
         });
     }
 
-    Ok(Analysis {
-        speed: v,
-        altitude: cond.altitude,
-        density: rho,
-        mach,
-        dynamic_pressure: q_bar,
-        mu,
-        cl_trim: cl,
-        cd_trim: cd,
-        climb_angle_deg: gamma0.to_degrees(),
-        thrust_trim,
-        thrust_available: f_max,
-        throttle_trim,
-        aspect_ratio: lam,
-        sh_over_s,
-        sv_over_s: ac.sv() / s,
-        tail_volume_h: ac.sh() * ht.arm / (s * l_mu),
-        tail_volume_v: ac.sv() * vt.arm / (s * ac.wing.span),
-        v_h_star: lon.v_h_star(),
-        v_v: geo.v_v(),
-        downwash_gradient: lon.downwash_gradient,
-        k2,
-        cl_alpha_wf: aero.cl_alpha_wf,
-        cl_alpha_h: aero.cl_alpha_h,
-        cy_beta_v: aero.cy_beta_v,
-        x_lwf_mac: aero.x_lwf,
-        drag_divergence_mach: polar.drag_divergence_mach(cl),
-        cd_wave: polar.wave_drag(cl, mach),
-        cl_alpha,
-        cd_alpha,
-        cm_alpha,
-        cm_0: d.cm_0,
-        cl_eta: d.cl_eta,
-        cm_eta: d.cm_eta,
-        cm_q: d.cm_q,
-        cl_q: d.cl_q,
-        cm_alpha_dot,
-        cl_alpha_dot,
-        cl_v,
-        cd_v,
-        cm_v,
-        x_cg_mac: x_cg,
-        x_np_mac: x_np,
-        x_np_free_mac: x_np_free,
-        x_mp_mac: x_mp,
-        x_mp_free_mac: x_mp_free,
-        x_np_m: ac.wing.x_mac_le + x_np * l_mu,
-        static_margin,
-        static_margin_free,
-        delta_free,
-        cl_alpha_free,
-        alpha_trim_deg: deg(trim.alpha),
-        eta_trim_deg: deg(trim.eta),
-        eta_trim_tail_aft_deg: deg(eta_tail_aft),
-        stabilizer_trim_deg: deg(stab_trim),
-        elevator_per_g_deg: deg(eta_per_g),
-        stick_force,
-        stick_force_gradient: sf.gradient(rho, v),
-        trim_speed: sf.trim_speed(rho),
-        stick_force_per_g: sf.per_g(delta_free * d.cm_q, mu),
-        trim_tab_deg: trim_tab.map(deg),
-        sh_over_s_stability_limit: sc.sh_over_s_stability(x_cg),
-        sh_over_s_control_limit: sc.sh_over_s_control(x_cg),
-        sh_over_s_min: sc.min_sh_over_s(ac.requirements.cg_range_mac),
-        cg_forward_limit_mac: cg_fwd,
-        cg_aft_limit_mac: cg_aft,
-        lateral: ld,
-        parts: ComponentColumns::from(&est),
-        spiral_criterion: spiral,
-        rudder_per_sideslip: zeta_per_beta,
-        sideslip_zeta_per_beta: sideslip.map(|r| r.zeta),
-        sideslip_xi_per_beta: sideslip.map(|r| r.xi),
-        sideslip_phi_per_beta: sideslip.map(|r| r.phi),
-        engine_out_beta_deg: engine_out.and_then(|e| e.wings_level).map(|x| deg(x[0])),
-        engine_out_zeta_deg: engine_out.and_then(|e| e.wings_level).map(|x| deg(x[1])),
-        engine_out_xi_deg: engine_out.and_then(|e| e.wings_level).map(|x| deg(x[2])),
-        engine_out_bank_phi_deg: engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[0])),
-        engine_out_bank_zeta_deg: engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[1])),
-        engine_out_bank_xi_deg: engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[2])),
-        roll_rate_per_aileron: p_per_xi * reversal_factor,
-        roll_rate_max_deg_s: deg(p_per_xi * reversal_factor * ac.wing.aileron_limit_deg),
-        aileron_reversal_speed: v_rev,
-        foot_force_per_sideslip: lateral::foot_force_per_sideslip(
-            vt.rudder_area,
-            vt.rudder_chord,
-            vt.pedal_gearing,
-            q_bar * vt.dynamic_pressure_ratio,
-            vt.ch_beta,
-            1.0 + vt.sidewash_gradient,
-            vt.ch_zeta,
-            zeta_per_beta,
-        ),
-        aileron_force_per_deflection: lateral::aileron_force_per_deflection(
-            ac.wing.aileron_area,
-            ac.wing.aileron_chord,
-            ac.wing.aileron_gearing,
-            q_bar,
-            ac.wing.aileron_ch_xi,
-        ),
-        turn_load_factor: n_turn,
-        turn_bank_deg: deg((1.0 / n_turn).acos()),
-        turn_eta_deg: deg(turn_eta),
-        turn_xi_deg: turn.map(|t| deg(t[0])),
-        turn_zeta_deg: turn.map(|t| deg(t[1])),
-        dynamics,
-        given_derivatives,
-        warnings: warnings.list,
-    })
+    out.speed = v;
+    out.altitude = cond.altitude;
+    out.density = rho;
+    out.mach = mach;
+    out.dynamic_pressure = q_bar;
+    out.mu = mu;
+    out.cl_trim = cl;
+    out.cd_trim = cd;
+    out.climb_angle_deg = gamma0.to_degrees();
+    out.thrust_trim = thrust_trim;
+    out.thrust_available = f_max;
+    out.throttle_trim = throttle_trim;
+    out.aspect_ratio = lam;
+    out.sh_over_s = sh_over_s;
+    out.sv_over_s = ac.sv() / s;
+    out.tail_volume_h = ac.sh() * ht.arm / (s * l_mu);
+    out.tail_volume_v = ac.sv() * vt.arm / (s * ac.wing.span);
+    out.v_h_star = lon.v_h_star();
+    out.v_v = geo.v_v();
+    out.downwash_gradient = lon.downwash_gradient;
+    out.k2 = k2;
+    out.cl_alpha_wf = aero.cl_alpha_wf;
+    out.cl_alpha_h = aero.cl_alpha_h;
+    out.cy_beta_v = aero.cy_beta_v;
+    out.x_lwf_mac = aero.x_lwf;
+    out.drag_divergence_mach = polar.drag_divergence_mach(cl);
+    out.cd_wave = polar.wave_drag(cl, mach);
+    out.cl_alpha = cl_alpha;
+    out.cd_alpha = cd_alpha;
+    out.cm_alpha = cm_alpha;
+    out.cm_0 = d.cm_0;
+    out.cl_eta = d.cl_eta;
+    out.cm_eta = d.cm_eta;
+    out.cm_q = d.cm_q;
+    out.cl_q = d.cl_q;
+    out.cm_alpha_dot = cm_alpha_dot;
+    out.cl_alpha_dot = cl_alpha_dot;
+    out.cl_v = cl_v;
+    out.cd_v = cd_v;
+    out.cm_v = cm_v;
+    out.x_cg_mac = x_cg;
+    out.x_np_mac = x_np;
+    out.x_np_free_mac = x_np_free;
+    out.x_mp_mac = x_mp;
+    out.x_mp_free_mac = x_mp_free;
+    out.x_np_m = ac.wing.x_mac_le + x_np * l_mu;
+    out.static_margin = static_margin;
+    out.static_margin_free = static_margin_free;
+    out.delta_free = delta_free;
+    out.cl_alpha_free = cl_alpha_free;
+    out.alpha_trim_deg = deg(trim.alpha);
+    out.eta_trim_deg = deg(trim.eta);
+    out.eta_trim_tail_aft_deg = deg(eta_tail_aft);
+    out.stabilizer_trim_deg = deg(stab_trim);
+    out.elevator_per_g_deg = deg(eta_per_g);
+    out.stick_force = stick_force;
+    out.stick_force_gradient = sf.gradient(rho, v);
+    out.trim_speed = sf.trim_speed(rho);
+    out.stick_force_per_g = sf.per_g(delta_free * d.cm_q, mu);
+    out.trim_tab_deg = trim_tab.map(deg);
+    out.sh_over_s_stability_limit = sc.sh_over_s_stability(x_cg);
+    out.sh_over_s_control_limit = sc.sh_over_s_control(x_cg);
+    out.sh_over_s_min = sc.min_sh_over_s(ac.requirements.cg_range_mac);
+    out.cg_forward_limit_mac = cg_fwd;
+    out.cg_aft_limit_mac = cg_aft;
+    out.lateral = ld;
+    out.parts = ComponentColumns::from(&est);
+    out.spiral_criterion = spiral;
+    out.rudder_per_sideslip = zeta_per_beta;
+    out.sideslip_zeta_per_beta = sideslip.map(|r| r.zeta);
+    out.sideslip_xi_per_beta = sideslip.map(|r| r.xi);
+    out.sideslip_phi_per_beta = sideslip.map(|r| r.phi);
+    out.engine_out_beta_deg = engine_out.and_then(|e| e.wings_level).map(|x| deg(x[0]));
+    out.engine_out_zeta_deg = engine_out.and_then(|e| e.wings_level).map(|x| deg(x[1]));
+    out.engine_out_xi_deg = engine_out.and_then(|e| e.wings_level).map(|x| deg(x[2]));
+    out.engine_out_bank_phi_deg = engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[0]));
+    out.engine_out_bank_zeta_deg = engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[1]));
+    out.engine_out_bank_xi_deg = engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[2]));
+    out.roll_rate_per_aileron = p_per_xi * reversal_factor;
+    out.roll_rate_max_deg_s = deg(p_per_xi * reversal_factor * ac.wing.aileron_limit_deg);
+    out.aileron_reversal_speed = v_rev;
+    out.foot_force_per_sideslip = lateral::foot_force_per_sideslip(
+        vt.rudder_area,
+        vt.rudder_chord,
+        vt.pedal_gearing,
+        q_bar * vt.dynamic_pressure_ratio,
+        vt.ch_beta,
+        1.0 + vt.sidewash_gradient,
+        vt.ch_zeta,
+        zeta_per_beta,
+    );
+    out.aileron_force_per_deflection = lateral::aileron_force_per_deflection(
+        ac.wing.aileron_area,
+        ac.wing.aileron_chord,
+        ac.wing.aileron_gearing,
+        q_bar,
+        ac.wing.aileron_ch_xi,
+    );
+    out.turn_load_factor = n_turn;
+    out.turn_bank_deg = deg((1.0 / n_turn).acos());
+    out.turn_eta_deg = deg(turn_eta);
+    out.turn_xi_deg = turn.map(|t| deg(t[0]));
+    out.turn_zeta_deg = turn.map(|t| deg(t[1]));
+    out.given_derivatives = given_derivatives;
+    out.warnings = warnings.list;
+    Ok(())
 }
 
 /// Names of the derivatives the file gave (the `Some` fields of the given set).

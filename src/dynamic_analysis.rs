@@ -82,7 +82,7 @@ pub const MODES: &[(&str, &str, &str)] = &[
 ];
 
 /// One mode's exact and approximate characteristics and its level.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModeColumns {
     pub exact: Mode,
     pub approx: Mode,
@@ -90,7 +90,7 @@ pub struct ModeColumns {
 }
 
 /// Everything of the dynamic analysis, flattened into the result record.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct DynamicsColumns {
     pub long: LinearModel,
     pub lat: LinearModel,
@@ -340,6 +340,15 @@ pub fn lateral_inputs(
 
 /// Linear models, modes and levels. `None` only for non-finite matrices.
 pub fn dynamics(inp: &DynamicsInputs) -> Option<DynamicsColumns> {
+    let mut out = DynamicsColumns::default();
+    dynamics_into(inp, &mut out)?;
+    Some(out)
+}
+
+/// As [`dynamics`], written into `out` field by field: the study runner keeps one record per
+/// worker, and a 2 KB record built and returned by value was copied twice a case (5 % of a
+/// run in `memmove`). `None` only for non-finite matrices; `out` is then partly written.
+pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<()> {
     let long = inp.long.model();
     let lat = inp.lat.model();
     let lm: LongitudinalModes = modes::longitudinal_modes(&long.a)?;
@@ -373,49 +382,27 @@ pub fn dynamics(inp: &DynamicsInputs) -> Option<DynamicsColumns> {
     let [sp_rating, ph_rating, dr_rating, roll_rating, spiral_rating] = ratings;
     let (cs25, mil9490) = handling::short_period_table_4_1(&lm.short_period);
     let l_p = lat.a[1][1];
-    Some(DynamicsColumns {
-        long,
-        lat,
-        modes: [
-            ModeColumns {
-                exact: lm.short_period,
-                approx: lm.short_period_approx,
-                rating: sp_rating,
-            },
-            ModeColumns {
-                exact: lm.phugoid,
-                approx: lm.phugoid_approx,
-                rating: ph_rating,
-            },
-            ModeColumns {
-                exact: tm.dutch_roll,
-                approx: tm.dutch_roll_approx,
-                rating: dr_rating,
-            },
-            ModeColumns {
-                exact: tm.roll,
-                approx: tm.roll_approx,
-                rating: roll_rating,
-            },
-            ModeColumns {
-                exact: tm.spiral,
-                approx: tm.spiral_approx,
-                rating: spiral_rating,
-            },
-        ],
-        roll_time_constant_approx: modes::roll_time_constant_approx(l_p),
-        roll_spiral_coupled: tm.roll_spiral_coupled,
-        dr_phi_over_beta: tm.dutch_roll_phi_over_beta,
-        n_alpha,
-        cap,
-        sp_damping_cs25_ok: cs25,
-        sp_damping_mil9490_ok: mil9490,
-        level_overall,
-        flight_category: cat,
-        aircraft_class: class,
-        eigen_method_long: method_name(lm.method),
-        eigen_method_lat: method_name(tm.method),
-    })
+    out.long = long;
+    out.lat = lat;
+    let [sp, ph, dr, roll, spiral] = &mut out.modes;
+    (sp.exact, sp.approx, sp.rating) = (lm.short_period, lm.short_period_approx, sp_rating);
+    (ph.exact, ph.approx, ph.rating) = (lm.phugoid, lm.phugoid_approx, ph_rating);
+    (dr.exact, dr.approx, dr.rating) = (tm.dutch_roll, tm.dutch_roll_approx, dr_rating);
+    (roll.exact, roll.approx, roll.rating) = (tm.roll, tm.roll_approx, roll_rating);
+    (spiral.exact, spiral.approx, spiral.rating) = (tm.spiral, tm.spiral_approx, spiral_rating);
+    out.roll_time_constant_approx = modes::roll_time_constant_approx(l_p);
+    out.roll_spiral_coupled = tm.roll_spiral_coupled;
+    out.dr_phi_over_beta = tm.dutch_roll_phi_over_beta;
+    out.n_alpha = n_alpha;
+    out.cap = cap;
+    out.sp_damping_cs25_ok = cs25;
+    out.sp_damping_mil9490_ok = mil9490;
+    out.level_overall = level_overall;
+    out.flight_category = cat;
+    out.aircraft_class = class;
+    out.eigen_method_long = method_name(lm.method);
+    out.eigen_method_lat = method_name(tm.method);
+    Some(())
 }
 
 /// Lateral inertia in stability axes from the file's inertia (Eq. 4.44 vs 4.45).

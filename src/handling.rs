@@ -8,8 +8,9 @@ use crate::aircraft::AircraftClass;
 use crate::physics::modes::Mode;
 
 /// Flight-phase category (MIL-F-8785C 1.5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub enum Category {
+    #[default]
     A,
     B,
     C,

@@ -201,8 +201,9 @@ section! {
 }
 
 /// Aircraft class for handling qualities (MIL-F-8785C 1.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub enum AircraftClass {
+    #[default]
     I,
     II,
     IIL,

@@ -14,7 +14,7 @@ pub type Mat4 = [[f64; 4]; 4];
 pub type Mat42 = [[f64; 2]; 4];
 
 /// A linear model ẋ = A x + B u with its state and input names.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LinearModel {
     pub a: Mat4,
     pub b: Mat42,

@@ -357,7 +357,7 @@ pub fn cn_xi_induced(aspect_ratio: f64, cl: f64, croll_xi: f64) -> f64 {
 }
 
 /// Final (estimated or given) lateral derivatives in the lecture's normalisation.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct LateralDerivatives {
     pub cy_beta: f64,
     pub croll_beta: f64,

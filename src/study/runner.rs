@@ -158,7 +158,9 @@ pub fn evaluate(
     idx: &mut [usize],
 ) -> std::result::Result<Analysis, Failure> {
     let mut planform = crate::analysis::Planform::of(work);
-    evaluate_with(study, work, &mut planform, case_id, idx, true)
+    let mut out = Analysis::default();
+    evaluate_with(study, work, &mut planform, case_id, idx, true, &mut out)?;
+    Ok(out)
 }
 
 /// As [`evaluate`]; `warnings = false` skips the warning texts (the runner asks for them only
@@ -171,7 +173,8 @@ pub fn evaluate_with(
     case_id: u64,
     idx: &mut [usize],
     warnings: bool,
-) -> std::result::Result<Analysis, Failure> {
+    out: &mut Analysis,
+) -> std::result::Result<(), Failure> {
     study.indices(case_id, idx);
     study.apply_case(work, idx, None).map_err(Failure::Failed)?;
     let cond = Condition {
@@ -179,7 +182,7 @@ pub fn evaluate_with(
         altitude: work.flight.altitude,
     };
     planform.update(work);
-    crate::analysis::analyze_on(work, planform, cond, warnings)
+    crate::analysis::analyze_into(work, planform, cond, warnings, out)
 }
 
 struct Shared<'a> {
@@ -229,7 +232,7 @@ fn push_case(
     rows: &mut Rows,
     work: &Aircraft,
     case: u64,
-    result: &std::result::Result<Analysis, Failure>,
+    result: &std::result::Result<&Analysis, Failure>,
     axis_values: &[&AxisValue],
 ) -> &'static str {
     match result {
@@ -306,6 +309,7 @@ pub fn sample_cost(
     let encode = |cases: &mut dyn Iterator<Item = u64>| -> Result<(u64, u64, u64)> {
         let mut work = base.clone();
         let mut planform = crate::analysis::Planform::of(&work);
+        let mut record = Analysis::default();
         let mut idx = vec![0usize; study.axes.len()];
         let mut rows = Rows::new(
             &cols,
@@ -320,7 +324,16 @@ pub fn sample_cost(
         let mut failed = 0;
         let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
         for case in cases {
-            let result = evaluate_with(study, &mut work, &mut planform, case, &mut idx, warnings);
+            let result = evaluate_with(
+                study,
+                &mut work,
+                &mut planform,
+                case,
+                &mut idx,
+                warnings,
+                &mut record,
+            )
+            .map(|()| &record);
             axis_values.clear();
             axis_values.extend(study.axes.iter().zip(&idx).map(|(a, &k)| &a.values[k]));
             let status = push_case(&mut rows, &work, case, &result, &axis_values);
@@ -439,6 +452,8 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
     let last = (first + study.chunk_size).min(study.case_count());
     let mut work = sh.base.clone();
     let mut planform = crate::analysis::Planform::of(&work);
+    // One result record for the chunk, written in place case by case.
+    let mut record = Analysis::default();
     let mut idx = vec![0usize; study.axes.len()];
     let mut parts: BTreeMap<usize, Part> = BTreeMap::new();
     let mut counts = [0u64; STATUSES.len()];
@@ -447,7 +462,16 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
         if sh.stop.load(Ordering::Relaxed) {
             return Err(Error::Domain("interrupted".into()));
         }
-        let result = evaluate_with(study, &mut work, &mut planform, case, &mut idx, sh.warnings);
+        let result = evaluate_with(
+            study,
+            &mut work,
+            &mut planform,
+            case,
+            &mut idx,
+            sh.warnings,
+            &mut record,
+        )
+        .map(|()| &record);
         let key = study.partition_by.map_or(0, |p| idx[p]);
         let part = match parts.entry(key) {
             std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),

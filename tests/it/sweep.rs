@@ -356,3 +356,45 @@ fn planform_carried_across_cases_equals_a_fresh_one() {
         assert_eq!(a.derivatives, b.derivatives, "{o:?}");
     }
 }
+
+/// One result record carried from case to case (as the study runner does with
+/// `analyze_into`) holds exactly the analysis of a fresh one after every case: across the three
+/// shipped aircraft (given derivatives, one or two engines, different warnings), after a case
+/// that failed half-way and after one with many warnings. Fails if `analyze_into` leaves a
+/// field of the previous case in place.
+#[test]
+fn record_carried_across_cases_equals_a_fresh_one() {
+    use stabsweep::analysis::{Planform, analyze_into};
+    let json = |a: &Analysis| serde_json::to_string(a).unwrap();
+    let cases: &[(&str, &[&str], f64, f64)] = &[
+        ("a300.toml", &[], 150.0, 3000.0),
+        ("cessna172.toml", &[], 50.0, 1000.0),
+        ("a300.toml", &["cg.x_over_mac=0.6"], 95.0, 0.0),
+        ("learjet24.toml", &[], 180.0, 9000.0),
+        // Mach beyond the subsonic methods: fails before the dynamics.
+        ("learjet24.toml", &[], 400.0, 0.0),
+        ("cessna172.toml", &["cg.x_over_mac=0.1"], 35.0, 0.0),
+        ("a300.toml", &[], 120.0, 0.0),
+    ];
+    let mut record = Analysis::default();
+    for (file, sets, speed, altitude) in cases {
+        let ac = load(&aircraft_text(file), sets);
+        let cond = Condition {
+            speed: *speed,
+            altitude: *altitude,
+        };
+        let fresh = analyze_at(&ac, cond);
+        let carried = analyze_into(&ac, &Planform::of(&ac), cond, true, &mut record);
+        match fresh {
+            Ok(fresh) => {
+                assert!(carried.is_ok(), "{file} {sets:?} at {speed} m/s");
+                assert_eq!(
+                    json(&record),
+                    json(&fresh),
+                    "{file} {sets:?} at {speed} m/s"
+                );
+            }
+            Err(_) => assert!(carried.is_err(), "{file} {sets:?} at {speed} m/s"),
+        }
+    }
+}
