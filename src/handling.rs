@@ -61,21 +61,111 @@ pub struct Reason {
 }
 
 impl std::fmt::Display for Reason {
+    /// `"{q} = {v:.3} within {lo}–{hi} (source)"` and the like, byte for byte as `format!`
+    /// writes it, with the numbers by [`Fixed3`] and [`Short`] (a table with every column has
+    /// five reasons a case; `core::fmt`'s float formatting was 4 % of such a run).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let (q, v) = (self.quantity, self.value);
+        use std::fmt::Write;
+        let q = self.quantity;
+        let v = Fixed3(self.value);
+        f.write_str(q)?;
         match self.relation {
-            Relation::Within(lo, hi) => write!(f, "{q} = {v:.3} within {lo}–{hi}")?,
-            Relation::Outside(lo, hi) => write!(f, "{q} = {v:.3} outside {lo}–{hi}")?,
-            Relation::AtLeast(x) => write!(f, "{q} = {v:.3} ≥ {x}")?,
-            Relation::Below(x) => write!(f, "{q} = {v:.3} < {x}")?,
-            Relation::AtMost(x) => write!(f, "{q} = {v:.3} ≤ {x}")?,
-            Relation::Above(x) => write!(f, "{q} = {v:.3} > {x}")?,
-            Relation::Text => write!(f, "{q}")?,
+            Relation::Within(lo, hi) | Relation::Outside(lo, hi) => {
+                let word = match self.relation {
+                    Relation::Within(..) => " within ",
+                    _ => " outside ",
+                };
+                write!(f, " = {v}{word}{}–{}", Short(lo), Short(hi))?;
+            }
+            Relation::AtLeast(x) => write!(f, " = {v} ≥ {}", Short(x))?,
+            Relation::Below(x) => write!(f, " = {v} < {}", Short(x))?,
+            Relation::AtMost(x) => write!(f, " = {v} ≤ {}", Short(x))?,
+            Relation::Above(x) => write!(f, " = {v} > {}", Short(x))?,
+            Relation::Text => {}
         }
         if !self.source.is_empty() {
-            write!(f, " ({})", self.source)?;
+            f.write_str(" (")?;
+            f.write_str(self.source)?;
+            f.write_char(')')?;
         }
         Ok(())
+    }
+}
+
+/// The digits of `|k|` with three of them after a decimal point (`k` = 1234 → `1.234`).
+fn write_thousandths(f: &mut std::fmt::Formatter<'_>, negative: bool, k: u64) -> std::fmt::Result {
+    let mut buf = [0u8; 24];
+    let mut i = buf.len();
+    let mut n = k;
+    for pos in 0.. {
+        if pos == 3 {
+            i -= 1;
+            buf[i] = b'.';
+        }
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 && pos >= 3 {
+            break;
+        }
+    }
+    if negative {
+        i -= 1;
+        buf[i] = b'-';
+    }
+    // Only ASCII digits, '.' and '-' were written.
+    f.write_str(std::str::from_utf8(&buf[i..]).map_err(|_| std::fmt::Error)?)
+}
+
+/// `{:.3}` of a float, as `format!` writes it (the exact binary value rounded half to even).
+/// Fast path: below 10⁹ the product x·1000 is off the exact value by less than 10⁻⁷, so
+/// rounding it gives the same thousandths unless it lies within 10⁻⁶ of a half; those and
+/// everything else go to `core::fmt`.
+struct Fixed3(f64);
+
+impl std::fmt::Display for Fixed3 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x.is_finite() && x.abs() < 1e6 {
+            let scaled = (x * 1000.0).abs();
+            let frac = scaled - scaled.floor();
+            if (frac - 0.5).abs() > 1e-6 {
+                return write_thousandths(f, x.is_sign_negative(), scaled.round() as u64);
+            }
+        }
+        write!(f, "{x:.3}")
+    }
+}
+
+/// `{}` of a float, as `format!` writes it (the shortest decimal that reads back as the same
+/// float). Fast path: a nonzero value below 10⁶ that a decimal with at most three places gives
+/// back exactly; its shortest form is that decimal without trailing zeros (any other decimal
+/// reading back as the same float lies within 10⁻¹⁰ of it and so has more places). The
+/// handling-quality tables' limits are all of that kind.
+struct Short(f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x.is_finite() && x != 0.0 && x.abs() < 1e6 {
+            let k = (x.abs() * 1000.0).round();
+            if k / 1000.0 == x.abs() {
+                let k = k as u64;
+                let (int, mut frac, mut places) = (k / 1000, k % 1000, 3);
+                while places > 0 && frac % 10 == 0 {
+                    frac /= 10;
+                    places -= 1;
+                }
+                if x < 0.0 {
+                    f.write_str("-")?;
+                }
+                return match places {
+                    0 => write!(f, "{int}"),
+                    p => write!(f, "{int}.{frac:0p$}"),
+                };
+            }
+        }
+        write!(f, "{x}")
     }
 }
 
@@ -500,6 +590,64 @@ pub fn short_period_table_4_1(mode: &Mode) -> (bool, bool) {
 mod tests {
     use super::*;
     use crate::physics::eigen::C64;
+    use proptest::prelude::*;
+
+    /// Values where the fast paths must hand over or round with care: halves, negative zero,
+    /// carries into the next digit, the bounds of the fast paths, non-finite values.
+    const EDGES: &[f64] = &[
+        0.0,
+        -0.0,
+        0.0005,
+        0.0015,
+        0.0025,
+        -0.0005,
+        1.2345,
+        2.0005,
+        0.9995,
+        0.99949999,
+        9.9995,
+        999_999.9995,
+        1e6,
+        -1e6,
+        1e9,
+        1e-9,
+        -1e-9,
+        0.35,
+        1.3,
+        28.0,
+        0.08,
+        -0.5,
+        123_456.789,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::MIN_POSITIVE,
+        1e300,
+    ];
+
+    #[test]
+    fn number_formats_match_core_fmt_at_the_edges() {
+        for &x in EDGES {
+            assert_eq!(Fixed3(x).to_string(), format!("{x:.3}"), "{x:e}");
+            assert_eq!(Short(x).to_string(), format!("{x}"), "{x:e}");
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn number_formats_match_core_fmt(
+            x in prop_oneof![
+                -2e6..2e6f64,
+                -10.0..10.0f64,
+                (-2_000_000i64..2_000_000).prop_map(|k| k as f64 / 1000.0),
+                (-20_000i64..20_000).prop_map(|k| (k as f64 + 0.5) / 1000.0),
+                any::<f64>(),
+            ]
+        ) {
+            prop_assert_eq!(Fixed3(x).to_string(), format!("{x:.3}"));
+            prop_assert_eq!(Short(x).to_string(), format!("{x}"));
+        }
+    }
 
     fn pair(sigma: f64, omega: f64) -> Mode {
         Mode::from_poles(&[C64::new(sigma, omega), C64::new(sigma, -omega)])
