@@ -133,11 +133,30 @@ fn dist(a: C64, b: C64, floor: f64) -> f64 {
     abs(a - b) / (abs(b).max(abs(a)).max(floor))
 }
 
-/// Cost of matching two exact poles to two approximate ones (best of both orders).
-fn pair_cost(e: [C64; 2], a: [C64; 2], floor: f64) -> f64 {
-    let c1 = dist(e[0], a[0], floor) + dist(e[1], a[1], floor);
-    let c2 = dist(e[0], a[1], floor) + dist(e[1], a[0], floor);
-    c1.min(c2)
+/// [`dist`] of every exact pole `p[i]` to every approximate pole `a[k]`, each taken once:
+/// the assignments below combine the same sixteen distances many times over (about a hundred
+/// square roots a matrix when each was taken again).
+struct Distances([[f64; 4]; 4]);
+
+impl Distances {
+    fn new(p: &[C64; 4], a: &[C64; 4], floor: f64) -> Self {
+        let mut d = [[0.0; 4]; 4];
+        for (row, &pi) in d.iter_mut().zip(p) {
+            for (dik, &ak) in row.iter_mut().zip(a) {
+                *dik = dist(pi, ak, floor);
+            }
+        }
+        Distances(d)
+    }
+
+    /// Cost of matching poles `i`, `j` to the approximate pair `a[k]`, `a[k + 1]` (best of
+    /// both orders).
+    fn pair_cost(&self, [i, j]: [usize; 2], k: usize) -> f64 {
+        let d = &self.0;
+        let c1 = d[i][k] + d[j][k + 1];
+        let c2 = d[i][k + 1] + d[j][k];
+        c1.min(c2)
+    }
 }
 
 /// For each pole, the index of its conjugate partner (itself when real).
@@ -228,6 +247,7 @@ pub fn longitudinal_modes(a: &Mat4) -> Option<LongitudinalModes> {
     let sp_a = short_period_approx(a);
     let ph_a = phugoid_approx(a);
     let floor = 1e-3 * p.iter().map(|z| abs(*z)).fold(0.0, f64::max).max(1e-9);
+    let dist = Distances::new(&p, &[sp_a[0], sp_a[1], ph_a[0], ph_a[1]], floor);
     let partner = partners(&p);
     let splits = [([0, 1], [2, 3]), ([0, 2], [1, 3]), ([0, 3], [1, 2])];
     let mut options = Options::new();
@@ -236,8 +256,7 @@ pub fn longitudinal_modes(a: &Mat4) -> Option<LongitudinalModes> {
             continue;
         }
         for (sp, ph) in [(g1, g2), (g2, g1)] {
-            let c = pair_cost([p[sp[0]], p[sp[1]]], sp_a, floor)
-                + pair_cost([p[ph[0]], p[ph[1]]], ph_a, floor);
+            let c = dist.pair_cost(sp, 0) + dist.pair_cost(ph, 2);
             options.push(c, sp, ph);
         }
     }
@@ -413,6 +432,7 @@ fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
     let dr_a = dutch_roll_approx(a);
     let [roll_a, spiral_a] = roll_spiral_approx(a, v0);
     let floor = 1e-3 * p.iter().map(|z| abs(*z)).fold(0.0, f64::max).max(1e-9);
+    let dist = Distances::new(&p, &[dr_a[0], dr_a[1], roll_a, spiral_a], floor);
     let partner = partners(&p);
     let mut options = Options::new();
     let splits = [
@@ -427,9 +447,9 @@ fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
         if !admissible(&partner, dr) {
             continue;
         }
-        let dr_cost = pair_cost([p[dr[0]], p[dr[1]]], dr_a, floor);
+        let dr_cost = dist.pair_cost(dr, 0);
         for (ri, si) in [(rest[0], rest[1]), (rest[1], rest[0])] {
-            let c = dr_cost + dist(p[ri], roll_a, floor) + dist(p[si], spiral_a, floor);
+            let c = dr_cost + dist.0[ri][2] + dist.0[si][3];
             options.push(c, dr, [ri, si]);
         }
     }
