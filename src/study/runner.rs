@@ -165,7 +165,8 @@ pub fn evaluate(
 
 /// As [`evaluate`]; `warnings = false` skips the warning texts (the runner asks for them only
 /// when the `warnings` column is written). `planform` is the working copy's geometry-only part
-/// of the analysis, taken again only when the case changes it.
+/// of the analysis, taken again only when the case changes it; the result is written into
+/// `out`.
 pub fn evaluate_with(
     study: &Study,
     work: &mut Aircraft,
@@ -183,6 +184,51 @@ pub fn evaluate_with(
     };
     planform.update(work);
     crate::analysis::analyze_into(work, planform, cond, warnings, out)
+}
+
+/// What one worker keeps from case to case: the working copy of the aircraft, its planform,
+/// the axis indices of the current case and the result record the analysis writes into.
+struct CaseWorker {
+    work: Aircraft,
+    planform: crate::analysis::Planform,
+    idx: Vec<usize>,
+    record: Analysis,
+}
+
+impl CaseWorker {
+    fn new(study: &Study, base: &Aircraft) -> Self {
+        let work = base.clone();
+        CaseWorker {
+            planform: crate::analysis::Planform::of(&work),
+            work,
+            idx: vec![0; study.axes.len()],
+            record: Analysis::default(),
+        }
+    }
+
+    /// Evaluates case `case` ([`evaluate_with`]); on success `self.record` holds its results.
+    fn evaluate(
+        &mut self,
+        study: &Study,
+        case: u64,
+        warnings: bool,
+    ) -> std::result::Result<(), Failure> {
+        evaluate_with(
+            study,
+            &mut self.work,
+            &mut self.planform,
+            case,
+            &mut self.idx,
+            warnings,
+            &mut self.record,
+        )
+    }
+
+    /// The axis values of the current case.
+    fn axis_values<'s>(&self, study: &'s Study, into: &mut Vec<&'s AxisValue>) {
+        into.clear();
+        into.extend(study.axes.iter().zip(&self.idx).map(|(a, &k)| &a.values[k]));
+    }
 }
 
 struct Shared<'a> {
@@ -307,10 +353,7 @@ pub fn sample_cost(
     // Evaluates `cases` into a fresh in-memory part file; returns the number failed, the
     // bytes of the row groups and those of the rest of the file (header and footer).
     let encode = |cases: &mut dyn Iterator<Item = u64>| -> Result<(u64, u64, u64)> {
-        let mut work = base.clone();
-        let mut planform = crate::analysis::Planform::of(&work);
-        let mut record = Analysis::default();
-        let mut idx = vec![0usize; study.axes.len()];
+        let mut w = CaseWorker::new(study, base);
         let mut rows = Rows::new(
             &cols,
             schema.clone(),
@@ -324,19 +367,9 @@ pub fn sample_cost(
         let mut failed = 0;
         let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
         for case in cases {
-            let result = evaluate_with(
-                study,
-                &mut work,
-                &mut planform,
-                case,
-                &mut idx,
-                warnings,
-                &mut record,
-            )
-            .map(|()| &record);
-            axis_values.clear();
-            axis_values.extend(study.axes.iter().zip(&idx).map(|(a, &k)| &a.values[k]));
-            let status = push_case(&mut rows, &work, case, &result, &axis_values);
+            let result = w.evaluate(study, case, warnings).map(|()| &w.record);
+            w.axis_values(study, &mut axis_values);
+            let status = push_case(&mut rows, &w.work, case, &result, &axis_values);
             failed += u64::from(status == "error" || status == "out_of_range");
             if rows.len() >= batch_rows(cols.len()) {
                 let batch = rows.finish().map_err(|e| Error::Domain(e.to_string()))?;
@@ -450,11 +483,8 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
     let study = sh.study;
     let first = chunk * study.chunk_size;
     let last = (first + study.chunk_size).min(study.case_count());
-    let mut work = sh.base.clone();
-    let mut planform = crate::analysis::Planform::of(&work);
-    // One result record for the chunk, written in place case by case.
-    let mut record = Analysis::default();
-    let mut idx = vec![0usize; study.axes.len()];
+    // One working copy, planform and result record for the chunk, written case by case.
+    let mut w = CaseWorker::new(study, sh.base);
     let mut parts: BTreeMap<usize, Part> = BTreeMap::new();
     let mut counts = [0u64; STATUSES.len()];
     let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
@@ -462,17 +492,8 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
         if sh.stop.load(Ordering::Relaxed) {
             return Err(Error::Domain("interrupted".into()));
         }
-        let result = evaluate_with(
-            study,
-            &mut work,
-            &mut planform,
-            case,
-            &mut idx,
-            sh.warnings,
-            &mut record,
-        )
-        .map(|()| &record);
-        let key = study.partition_by.map_or(0, |p| idx[p]);
+        let result = w.evaluate(study, case, sh.warnings).map(|()| &w.record);
+        let key = study.partition_by.map_or(0, |p| w.idx[p]);
         let part = match parts.entry(key) {
             std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::btree_map::Entry::Vacant(e) => {
@@ -492,9 +513,8 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
                 e.insert(Part::open(sh, dir, chunk)?)
             }
         };
-        axis_values.clear();
-        axis_values.extend(study.axes.iter().zip(&idx).map(|(a, &k)| &a.values[k]));
-        let status = push_case(&mut part.rows, &work, case, &result, &axis_values);
+        w.axis_values(study, &mut axis_values);
+        let status = push_case(&mut part.rows, &w.work, case, &result, &axis_values);
         counts[STATUSES.iter().position(|s| *s == status).unwrap_or(4)] += 1;
         if part.rows.len() >= part.batch_rows {
             part.flush()?;
