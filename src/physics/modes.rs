@@ -247,7 +247,7 @@ pub fn longitudinal_modes(a: &Mat4) -> Option<LongitudinalModes> {
     let sp_a = short_period_approx(a);
     let ph_a = phugoid_approx(a);
     let floor = 1e-3 * p.iter().map(|z| abs(*z)).fold(0.0, f64::max).max(1e-9);
-    let dist = Distances::new(&p, &[sp_a[0], sp_a[1], ph_a[0], ph_a[1]], floor);
+    let distances = Distances::new(&p, &[sp_a[0], sp_a[1], ph_a[0], ph_a[1]], floor);
     let partner = partners(&p);
     let splits = [([0, 1], [2, 3]), ([0, 2], [1, 3]), ([0, 3], [1, 2])];
     let mut options = Options::new();
@@ -256,7 +256,7 @@ pub fn longitudinal_modes(a: &Mat4) -> Option<LongitudinalModes> {
             continue;
         }
         for (sp, ph) in [(g1, g2), (g2, g1)] {
-            let c = dist.pair_cost(sp, 0) + dist.pair_cost(ph, 2);
+            let c = distances.pair_cost(sp, 0) + distances.pair_cost(ph, 2);
             options.push(c, sp, ph);
         }
     }
@@ -432,7 +432,7 @@ fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
     let dr_a = dutch_roll_approx(a);
     let [roll_a, spiral_a] = roll_spiral_approx(a, v0);
     let floor = 1e-3 * p.iter().map(|z| abs(*z)).fold(0.0, f64::max).max(1e-9);
-    let dist = Distances::new(&p, &[dr_a[0], dr_a[1], roll_a, spiral_a], floor);
+    let distances = Distances::new(&p, &[dr_a[0], dr_a[1], roll_a, spiral_a], floor);
     let partner = partners(&p);
     let mut options = Options::new();
     let splits = [
@@ -447,9 +447,9 @@ fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
         if !admissible(&partner, dr) {
             continue;
         }
-        let dr_cost = dist.pair_cost(dr, 0);
+        let dr_cost = distances.pair_cost(dr, 0);
         for (ri, si) in [(rest[0], rest[1]), (rest[1], rest[0])] {
-            let c = dr_cost + dist.0[ri][2] + dist.0[si][3];
+            let c = dr_cost + distances.0[ri][2] + distances.0[si][3];
             options.push(c, dr, [ri, si]);
         }
     }
