@@ -421,11 +421,20 @@ static RETIRING: std::sync::Mutex<Vec<std::thread::JoinHandle<()>>> =
     std::sync::Mutex::new(Vec::new());
 
 /// Moves `tmp` into place over `fin` (atomically: a reader sees the old or the new file) and
-/// frees the old file on a thread of its own. Freeing a large file is slow where the file
-/// system discards freed blocks synchronously (ext4 `discard`, as on this machine): unlinking
-/// the old 1.4 GB stability-map CSV of design_space blocked for 0.9 s, and inside `rename` it
-/// held a rayon worker that the boundaries were waiting for. A second link keeps the old
-/// blocks alive through the rename, so the rename itself is quick; [`wait_retired`] joins.
+/// frees the old file on a thread of its own.
+///
+/// Where the system can, the two names are swapped in one step (Linux `renameat2` with
+/// `RENAME_EXCHANGE`) and the old file, now under the temporary name, is renamed aside. A plain
+/// `rename` over an existing file makes ext4 (its `auto_da_alloc` heuristic for programs that
+/// replace files without `fsync`) start writing the whole new file out inside the call: for
+/// design_space's 231 MB boundaries CSV that blocked a summary for 0.96 s while the disk was
+/// busy (strace). The swap and the rename aside to a free name do not, so the data goes out
+/// with the kernel's ordinary writeback, as every results part file's does. Elsewhere a second
+/// link keeps the old blocks alive through a plain rename.
+///
+/// Freeing a large file is slow where the file system discards freed blocks synchronously
+/// (ext4 `discard`, as on this machine: unlinking the old 1.4 GB stability-map CSV took 0.9 s),
+/// hence the thread; [`wait_retired`] joins.
 fn replace(tmp: &Path, fin: &Path) -> std::io::Result<()> {
     let name = fin
         .file_name()
@@ -441,20 +450,57 @@ fn replace(tmp: &Path, fin: &Path) -> std::io::Result<()> {
         }
     }
     let old = fin.with_file_name(format!("{stale}{}", std::process::id()));
-    let kept = fin.is_file() && std::fs::hard_link(fin, &old).is_ok();
-    if let Err(e) = std::fs::rename(tmp, fin) {
-        if kept {
-            let _ = std::fs::remove_file(&old);
+    let retired = if fin.is_file() && exchange(tmp, fin) {
+        // The old version is under the temporary name now.
+        Some(match std::fs::rename(tmp, &old) {
+            Ok(()) => old,
+            Err(_) => tmp.to_path_buf(),
+        })
+    } else {
+        let kept = fin.is_file() && std::fs::hard_link(fin, &old).is_ok();
+        if let Err(e) = std::fs::rename(tmp, fin) {
+            if kept {
+                let _ = std::fs::remove_file(&old);
+            }
+            return Err(e);
         }
-        return Err(e);
-    }
-    if kept {
+        kept.then_some(old)
+    };
+    if let Some(old) = retired {
         let job = std::thread::spawn(move || {
             let _ = std::fs::remove_file(&old);
         });
         RETIRING.lock().unwrap_or_else(|p| p.into_inner()).push(job);
     }
     Ok(())
+}
+
+/// Swaps the files named `a` and `b` in one step; false where the system or the file system
+/// cannot (then nothing has changed).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn exchange(a: &Path, b: &Path) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    let (Ok(a), Ok(b)) = (
+        std::ffi::CString::new(a.as_os_str().as_bytes()),
+        std::ffi::CString::new(b.as_os_str().as_bytes()),
+    ) else {
+        return false;
+    };
+    // SAFETY: both are valid NUL-terminated paths that outlive the call.
+    unsafe {
+        libc::renameat2(
+            libc::AT_FDCWD,
+            a.as_ptr(),
+            libc::AT_FDCWD,
+            b.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        ) == 0
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn exchange(_: &Path, _: &Path) -> bool {
+    false
 }
 
 /// Waits until the old versions of replaced summary files are freed.
@@ -723,6 +769,25 @@ mod tests {
             std::fs::read_to_string(dir.join("other.csv")).unwrap(),
             "first"
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// On Linux with glibc the swap is one call (so that `replace` never renames over an
+    /// existing file); a missing file is refused without changing anything.
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[test]
+    fn exchange_swaps_two_files() {
+        let dir = std::env::temp_dir().join(format!("stabsweep-exchange-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        std::fs::write(&a, "first").unwrap();
+        std::fs::write(&b, "second").unwrap();
+        assert!(exchange(&a, &b));
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "second");
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "first");
+        assert!(!exchange(&a, &dir.join("missing")));
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "second");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
