@@ -609,10 +609,20 @@ impl<'a> CsvColumn<'a> {
 
 /// The text of a column's previous float: axis columns repeat their value for many rows,
 /// and copying the text is much cheaper than formatting it again.
+///
+/// A new value is formatted straight into the block and only its place remembered; its text
+/// is copied into `text` at its first repeat. Copying every new text into `text` and reading
+/// it back at once as one 32-byte block (the old way) stalled on the store just made, and
+/// cost the columns that never repeat (the map's derivatives) a second copy (perf: 5 % of
+/// design_space's summaries).
 struct LastFloat {
     bits: u64,
-    text: [u8; 32],
+    /// Where the text of `bits` starts in the block being written.
+    at: usize,
     len: usize,
+    /// Whether `text` holds it yet.
+    copied: bool,
+    text: [u8; 32],
 }
 
 fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
@@ -623,8 +633,10 @@ fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
         .map(|_| LastFloat {
             // A NaN pattern no value has: the first row always formats.
             bits: 0x7ff8_dead_beef_0001,
-            text: [0; 32],
+            at: 0,
             len: 0,
+            copied: false,
+            text: [0; 32],
         })
         .collect();
     for row in from..to {
@@ -646,16 +658,24 @@ fn csv_rows(cols: &[CsvColumn], from: usize, to: usize) -> Vec<u8> {
                         } else {
                             b"-inf"
                         };
+                        memo.bits = x.to_bits();
+                        memo.at = out.len();
                         // The longest shortest form is 24 bytes.
                         memo.len = text.len().min(32);
-                        memo.text[..memo.len].copy_from_slice(&text[..memo.len]);
-                        memo.bits = x.to_bits();
+                        memo.copied = false;
+                        out.extend_from_slice(text);
+                    } else {
+                        if !memo.copied {
+                            let (from, len) = (memo.at, memo.len);
+                            memo.text[..len].copy_from_slice(&out[from..from + len]);
+                            memo.copied = true;
+                        }
+                        // A copy of fixed length (inlined, no call to memcpy), then the
+                        // unused tail cut off.
+                        let at = out.len();
+                        out.extend_from_slice(&memo.text);
+                        out.truncate(at + memo.len);
                     }
-                    // A copy of fixed length (inlined, no call to memcpy), then the unused
-                    // tail cut off.
-                    let at = out.len();
-                    out.extend_from_slice(&memo.text);
-                    out.truncate(at + memo.len);
                 }
                 CsvColumn::U8(a) if a.is_valid(row) => {
                     out.extend_from_slice(i.format(a.value(row)).as_bytes())
@@ -770,6 +790,62 @@ mod tests {
             "first"
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Every float of the CSV reads back as the value written, through runs of repeats, values
+    /// that repeat once, alternations, nulls, NaN and infinities, across blocks.
+    #[test]
+    fn csv_floats_read_back_exactly() {
+        let n = 40_000;
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let (mut axis, mut noisy) = (Vec::new(), Vec::new());
+        for row in 0..n {
+            axis.push(Some(0.1 * (row / 7) as f64));
+            let r = next();
+            noisy.push(match r % 9 {
+                0 => None,
+                1 => Some(f64::NAN),
+                2 => Some(f64::INFINITY),
+                3 => Some(f64::NEG_INFINITY),
+                4 => noisy.last().copied().flatten(),
+                5 => Some(if row % 2 == 0 { 1.0 / 3.0 } else { -2e-300 }),
+                _ => Some(f64::from_bits(r >> 2) * if r & 1 == 0 { 1.0 } else { -1.0 }),
+            });
+        }
+        let schema = Arc::new(Schema::new(vec![
+            Field::new("axis", ArrowType::Float64, true),
+            Field::new("noisy", ArrowType::Float64, true),
+        ]));
+        let batch = RecordBatch::try_new(
+            schema,
+            vec![
+                Arc::new(Float64Array::from(axis.clone())),
+                Arc::new(Float64Array::from(noisy.clone())),
+            ],
+        )
+        .unwrap();
+        let text = String::from_utf8(csv_text(&batch, true).unwrap().concat()).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("axis,noisy"));
+        let same = |field: &str, want: Option<f64>| match want {
+            None => field.is_empty(),
+            Some(x) if x.is_nan() => field == "NaN",
+            Some(x) => field.parse::<f64>().map(f64::to_bits) == Ok(x.to_bits()),
+        };
+        let mut rows = 0;
+        for (row, line) in lines.enumerate() {
+            let (a, b) = line.split_once(',').unwrap();
+            assert!(same(a, axis[row]), "row {row}: {a} for {:?}", axis[row]);
+            assert!(same(b, noisy[row]), "row {row}: {b} for {:?}", noisy[row]);
+            rows += 1;
+        }
+        assert_eq!(rows, n);
     }
 
     /// On Linux with glibc the swap is one call (so that `replace` never renames over an
