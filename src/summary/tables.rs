@@ -101,7 +101,7 @@ impl TailSizingSpec {
 /// ([`tail_sizing_final`]); every aggregate is a min, max, first or count and so reduces
 /// exactly. Each group holds one case per CG value of the grid, so the count of its cases is
 /// the number of CG points.
-pub fn tail_sizing(results: LazyFrame, spec: &TailSizingSpec) -> LazyFrame {
+pub fn tail_sizing(results: LazyFrame, spec: &TailSizingSpec) -> PolarsResult<DataFrame> {
     tail_sizing_final(tail_sizing_partial(results, spec), spec)
 }
 
@@ -186,8 +186,9 @@ pub fn tail_sizing_reduce(partials: LazyFrame, spec: &TailSizingSpec) -> LazyFra
     partials.group_by(tail_keys(spec)).agg(aggs)
 }
 
-/// Reduces tail-sizing partials to the map (see [`tail_sizing`]).
-pub fn tail_sizing_final(partials: LazyFrame, spec: &TailSizingSpec) -> LazyFrame {
+/// Reduces tail-sizing partials to the map (see [`tail_sizing`]), in the order of the other
+/// axes and then SH/S.
+pub fn tail_sizing_final(partials: LazyFrame, spec: &TailSizingSpec) -> PolarsResult<DataFrame> {
     let mut sort_by: Vec<PlSmallStr> = spec
         .others
         .iter()
@@ -210,7 +211,61 @@ pub fn tail_sizing_final(partials: LazyFrame, spec: &TailSizingSpec) -> LazyFram
         .with_columns([
             (col("cg_range_grid").gt_eq(lit(spec.cg_range))).alias("meets_cg_range_grid")
         ])
-        .sort(sort_by, SortMultipleOptions::default())
+        .collect()
+        .and_then(|df| sort_by_keys(df, &sort_by))
+}
+
+/// `df` sorted by the columns `keys` (ascending, nulls first, as polars' sort does), through
+/// one integer key: the dense ranks of the key columns in mixed radix. Polars compares the
+/// rows of a sort by several columns through one dynamic call per column after the first;
+/// with few altitudes first, nearly every comparison went on to the others: 0.8 s of CPU for
+/// design_space's 594,000 tail-sizing rows (perf). Rows equal in every key keep their order.
+/// A key that is not a float column, or ranks that do not fit 64 bits, fall back to polars'
+/// sort by the columns.
+pub fn sort_by_keys(df: DataFrame, keys: &[PlSmallStr]) -> PolarsResult<DataFrame> {
+    let fallback = |df: DataFrame| {
+        df.lazy()
+            .sort(keys.to_vec(), SortMultipleOptions::default())
+            .collect()
+    };
+    let mut key = vec![0u64; df.height()];
+    let mut radix = 1u64;
+    for name in keys.iter().rev() {
+        let column = df.column(name)?;
+        let Ok(values) = column.f64() else {
+            return fallback(df);
+        };
+        // Floats in polars' total order: nulls first, −0 equal to +0, every NaN equal and last.
+        let canonical = |v: Option<f64>| v.map(|x| if x.is_nan() { f64::NAN } else { x + 0.0 });
+        let mut distinct: Vec<Option<f64>> = values.iter().map(canonical).collect();
+        distinct.sort_by(|a, b| match (a, b) {
+            (Some(a), Some(b)) => a.total_cmp(b),
+            _ => a.is_some().cmp(&b.is_some()),
+        });
+        distinct.dedup_by(|a, b| a.map(f64::to_bits) == b.map(f64::to_bits));
+        let rank: std::collections::HashMap<Option<u64>, u64> = distinct
+            .iter()
+            .enumerate()
+            .map(|(r, v)| (v.map(f64::to_bits), r as u64))
+            .collect();
+        for (k, v) in key.iter_mut().zip(values.iter()) {
+            *k += radix * rank[&canonical(v).map(f64::to_bits)];
+        }
+        let Some(next) = radix.checked_mul(distinct.len().max(1) as u64) else {
+            return fallback(df);
+        };
+        radix = next;
+    }
+    let name = PlSmallStr::from_static("__sort_key");
+    let mut df = df;
+    df.with_column(Column::new(name.clone(), key))?;
+    df.lazy()
+        .sort(
+            [name.clone()],
+            SortMultipleOptions::default().with_maintain_order(true),
+        )
+        .drop(cols([name]))
+        .collect()
 }
 
 /// Stability map (lecture Fig. 4.13): every case at (−Clβ, Cnβ) with its spiral and
@@ -381,4 +436,88 @@ fn polars_series(
         }
         other => return Err(format!("column `{name}`: type {other} not read")),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A float drawn from a few values, so that keys tie, with nulls, NaN and both zeros.
+    fn key_value() -> impl Strategy<Value = Option<f64>> {
+        prop_oneof![
+            Just(None),
+            Just(Some(f64::NAN)),
+            Just(Some(-0.0)),
+            Just(Some(0.0)),
+            Just(Some(f64::NEG_INFINITY)),
+            (-3i32..4).prop_map(|i| Some(0.5 * i as f64)),
+        ]
+    }
+
+    proptest! {
+        /// The rank key orders the rows as polars' sort by the same columns does: the key
+        /// columns of both results are equal row for row (rows equal in every key may come
+        /// in either order in polars' sort, and carry the same keys).
+        #[test]
+        fn rank_key_sorts_as_polars_does(
+            rows in proptest::collection::vec((key_value(), key_value(), key_value()), 0..200)
+        ) {
+            let column = |name: &str, k: usize| {
+                Column::new(
+                    name.into(),
+                    rows.iter()
+                        .map(|r| [r.0, r.1, r.2][k])
+                        .collect::<Vec<Option<f64>>>(),
+                )
+            };
+            let df = DataFrame::new(
+                rows.len(),
+                vec![
+                    column("a", 0),
+                    column("b", 1),
+                    column("c", 2),
+                    Column::new("row".into(), (0..rows.len() as u64).collect::<Vec<_>>()),
+                ],
+            )
+            .unwrap();
+            let keys: Vec<PlSmallStr> = ["b", "a", "c"].map(PlSmallStr::from).to_vec();
+            let ours = sort_by_keys(df.clone(), &keys).unwrap();
+            let theirs = df
+                .lazy()
+                .sort(keys.clone(), SortMultipleOptions::default())
+                .collect()
+                .unwrap();
+            prop_assert_eq!(ours.height(), rows.len());
+            for k in &keys {
+                let bits = |d: &DataFrame| {
+                    d.column(k)
+                        .unwrap()
+                        .f64()
+                        .unwrap()
+                        .iter()
+                        .map(|v| v.map(|x| if x.is_nan() { u64::MAX } else { (x + 0.0).to_bits() }))
+                        .collect::<Vec<_>>()
+                };
+                prop_assert_eq!(bits(&ours), bits(&theirs), "key {}", k);
+            }
+            // Every row exactly once, and ties in their original order.
+            let order: Vec<u64> = ours.column("row").unwrap().u64().unwrap().into_no_null_iter().collect();
+            let mut seen = order.clone();
+            seen.sort_unstable();
+            prop_assert_eq!(seen, (0..rows.len() as u64).collect::<Vec<_>>());
+            let same_keys = |i: usize, j: usize| {
+                keys.iter().all(|k| {
+                    let c = ours.column(k).unwrap().f64().unwrap();
+                    let canon = |v: Option<f64>| v.map(|x| if x.is_nan() { u64::MAX } else { (x + 0.0).to_bits() });
+                    canon(c.get(i)) == canon(c.get(j))
+                })
+            };
+            for i in 1..order.len() {
+                if same_keys(i - 1, i) {
+                    prop_assert!(order[i - 1] < order[i]);
+                }
+            }
+        }
+    }
 }

@@ -467,7 +467,6 @@ fn results_pass(
                 concat(tail_done, UnionArgs::default()).map_err(domain)?,
                 spec,
             )
-            .collect()
             .map_err(domain)?;
             written.extend(write_frame(dir, "tail_sizing", meanings, df)?);
         }
