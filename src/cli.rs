@@ -48,7 +48,7 @@ pub enum Command {
         /// Output folder (default: outputs/<study name>/)
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads (default: all cores)
+        /// Worker threads (default, and 0: all cores)
         #[arg(long)]
         threads: Option<usize>,
         /// Run only the I-th of N disjoint slices, e.g. --shard 0/4 (same folder for all shards)
