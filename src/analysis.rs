@@ -149,12 +149,14 @@ macro_rules! component_columns {
             /// (derivative, fuselage key, wing key, fin key) of every component column.
             pub const KEYS: &'static [(&'static str, &'static str, &'static str, &'static str)] =
                 &[ $( (stringify!($d), stringify!($f), stringify!($w), stringify!($v)), )* ];
-            /// The accessor of one component column.
-            pub fn getter(key: &str) -> Option<fn(&ComponentColumns) -> f64> {
+            /// One component column: its byte offset in the record and an accessor of the
+            /// same field (which fixes its type for the column reader).
+            pub fn field(key: &str) -> Option<(usize, fn(&ComponentColumns) -> &f64)> {
+                use std::mem::offset_of;
                 match key {
-                    $( stringify!($f) => Some(|c| c.$f),
-                       stringify!($w) => Some(|c| c.$w),
-                       stringify!($v) => Some(|c| c.$v), )*
+                    $( stringify!($f) => Some((offset_of!(ComponentColumns, $f), |c| &c.$f)),
+                       stringify!($w) => Some((offset_of!(ComponentColumns, $w), |c| &c.$w)),
+                       stringify!($v) => Some((offset_of!(ComponentColumns, $v), |c| &c.$v)), )*
                     _ => None,
                 }
             }

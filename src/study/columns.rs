@@ -458,7 +458,7 @@ impl Rows {
         match analysis {
             Some(a) => {
                 for (f, b) in &mut self.nums {
-                    b.append_option(f(a));
+                    b.append_option(f.read(a));
                 }
                 for (f, b) in &mut self.levels {
                     b.append_option(f(a));

@@ -1,7 +1,8 @@
 //! Typed accessors of every result column: the collector's fast path from an [`Analysis`] to
-//! Arrow arrays. Each written column gets one small function that reads its field, so a row
-//! costs one call and one push per written column, whatever the record's size (the serde walk
-//! over the flattened record cost ~30 ns per written column and visited every unwritten one).
+//! Arrow arrays. Each written column gets its own reader: a stored number is read at its byte
+//! offset in the record, anything else through one small function, so a row costs one read
+//! and one push per written column, whatever the record's size (the serde walk over the
+//! flattened record cost ~30 ns per written column and visited every unwritten one).
 //!
 //! The serialized record (`analyze --json`) stays the definition of the keys and their values:
 //! `tests/it/study.rs` reads every column both ways on real analyses and requires equality, and
@@ -12,8 +13,115 @@ use crate::analysis::{Analysis, ComponentColumns};
 use crate::dynamic_analysis::{MODE_FIELDS, MODES, ModeColumns};
 use std::fmt::Write;
 
-/// Reads a nullable number column.
-pub type Num = Box<dyn Fn(&Analysis) -> Option<f64> + Send + Sync>;
+/// Reads a nullable number column: a stored field is read at its place in the record, with no
+/// call; a computed value (a period, a sum) through its function.
+///
+/// A row with every column reads some 200 stored numbers. Through one boxed closure each, the
+/// calls took about a sixth of a run with every column (perf, one thread); the field's byte
+/// offset and one load do the same.
+pub struct Num(NumRepr);
+
+enum NumRepr {
+    /// An `f64` at this byte offset of [`Analysis`].
+    Value(usize),
+    /// An `Option<f64>` at this byte offset of [`Analysis`].
+    Optional(usize),
+    Computed(Compute),
+}
+
+/// A computed number column's function.
+type Compute = Box<dyn Fn(&Analysis) -> Option<f64> + Send + Sync>;
+
+impl Num {
+    /// A computed number.
+    fn computed(f: impl Fn(&Analysis) -> Option<f64> + Send + Sync + 'static) -> Num {
+        Num(NumRepr::Computed(Box::new(f)))
+    }
+
+    /// The field of type `T` at `offset`; `witness` reads the same field, so that the compiler
+    /// checks that the field has that type (see [`stored!`]).
+    fn stored<T: Stored>(offset: usize, witness: fn(&Analysis) -> &T) -> Num {
+        let _ = witness;
+        Num(T::at(offset))
+    }
+
+    /// Element (i, j) of the matrix field at `offset`, which `witness` reads.
+    fn element<const C: usize>(
+        offset: usize,
+        witness: fn(&Analysis) -> &[[f64; C]; 4],
+        (i, j): (usize, usize),
+    ) -> Num {
+        let _ = witness;
+        assert!(i < 4 && j < C, "matrix element ({i}, {j}) outside 4 × {C}");
+        Num(NumRepr::Value(
+            offset + i * std::mem::size_of::<[f64; C]>() + j * std::mem::size_of::<f64>(),
+        ))
+    }
+
+    /// The field of type `T` at `offset` of mode `m`'s [`ModeColumns`], which `witness` reads.
+    fn of_mode<T: Stored>(m: usize, offset: usize, witness: fn(&ModeColumns) -> &T) -> Num {
+        let _ = witness;
+        /// N of a field of type [T; N].
+        fn length<T, const N: usize>(_: fn(&Analysis) -> &[T; N]) -> usize {
+            N
+        }
+        let modes = std::mem::offset_of!(Analysis, dynamics.modes);
+        let count = length(|a| &a.dynamics.modes);
+        assert!(m < count, "mode {m} of {count}");
+        Num(T::at(
+            modes + m * std::mem::size_of::<ModeColumns>() + offset,
+        ))
+    }
+
+    /// The `f64` at `offset` of the record's [`ComponentColumns`], which `witness` reads.
+    fn of_part(offset: usize, witness: fn(&ComponentColumns) -> &f64) -> Num {
+        let _ = witness;
+        Num(NumRepr::Value(
+            std::mem::offset_of!(Analysis, parts) + offset,
+        ))
+    }
+
+    /// The value of this column in `a`.
+    #[inline]
+    pub fn read(&self, a: &Analysis) -> Option<f64> {
+        let base = (a as *const Analysis).cast::<u8>();
+        match &self.0 {
+            // SAFETY: `Value` and `Optional` are made only by the constructors above, from
+            // `offset_of!` of a field of that very type (a witness through the same path makes
+            // the compiler check the type) plus, for an element of an array, its index below
+            // the array's length times the element's size. So the read is in bounds, aligned
+            // and of an initialised value of the type read.
+            NumRepr::Value(offset) => Some(unsafe { base.add(*offset).cast::<f64>().read() }),
+            NumRepr::Optional(offset) => unsafe { base.add(*offset).cast::<Option<f64>>().read() },
+            NumRepr::Computed(f) => f(a),
+        }
+    }
+}
+
+/// The number types a stored field may have.
+trait Stored {
+    fn at(offset: usize) -> NumRepr;
+}
+
+impl Stored for f64 {
+    fn at(offset: usize) -> NumRepr {
+        NumRepr::Value(offset)
+    }
+}
+
+impl Stored for Option<f64> {
+    fn at(offset: usize) -> NumRepr {
+        NumRepr::Optional(offset)
+    }
+}
+
+/// The [`Num`] of the field at `path` (e.g. `lateral.cy_beta`) of [`Analysis`]: its offset,
+/// and a witness closure through the same path that fixes its type.
+macro_rules! stored {
+    ($($path:ident).+) => {
+        Num::stored(std::mem::offset_of!(Analysis, $($path).+), |a: &Analysis| &a.$($path).+)
+    };
+}
 /// Reads a level (UInt8) column.
 pub type Level = Box<dyn Fn(&Analysis) -> Option<u8> + Send + Sync>;
 /// Reads a Boolean column.
@@ -29,31 +137,12 @@ pub enum Getter {
     Text(Text),
 }
 
-/// `f64` and `Option<f64>` fields as a nullable number.
-trait AsNum {
-    fn num(&self) -> Option<f64>;
-}
-
-impl AsNum for f64 {
-    #[inline]
-    fn num(&self) -> Option<f64> {
-        Some(*self)
-    }
-}
-
-impl AsNum for Option<f64> {
-    #[inline]
-    fn num(&self) -> Option<f64> {
-        *self
-    }
-}
-
 /// The number fields of [`Analysis`] itself and of its flattened lateral derivatives.
 macro_rules! number_getter {
     ($name:expr; $($f:ident),* ; lateral: $($l:ident),*) => {
         match $name {
-            $( stringify!($f) => Some(Getter::Num(Box::new(|a: &Analysis| a.$f.num()))), )*
-            $( stringify!($l) => Some(Getter::Num(Box::new(|a: &Analysis| Some(a.lateral.$l)))), )*
+            $( stringify!($f) => Some(Getter::Num(stored!($f))), )*
+            $( stringify!($l) => Some(Getter::Num(stored!(lateral.$l))), )*
             _ => None,
         }
     };
@@ -84,7 +173,6 @@ fn number(name: &str) -> Option<Getter> {
 
 /// The chapter-4 scalars that are not a mode's (`DynamicsColumns`).
 fn dynamics_scalar(name: &str) -> Option<Getter> {
-    let num = |f: fn(&Analysis) -> Option<f64>| Some(Getter::Num(Box::new(f)));
     let flag = |f: fn(&Analysis) -> bool| Some(Getter::Bool(Box::new(f)));
     let text = |f: fn(&Analysis) -> &str| {
         Some(Getter::Text(Box::new(move |a, s: &mut String| {
@@ -92,10 +180,12 @@ fn dynamics_scalar(name: &str) -> Option<Getter> {
         })))
     };
     match name {
-        "roll_time_constant_approx" => num(|a| Some(a.dynamics.roll_time_constant_approx)),
-        "dr_phi_over_beta" => num(|a| a.dynamics.dr_phi_over_beta),
-        "n_alpha" => num(|a| Some(a.dynamics.n_alpha)),
-        "cap" => num(|a| a.dynamics.cap),
+        "roll_time_constant_approx" => {
+            Some(Getter::Num(stored!(dynamics.roll_time_constant_approx)))
+        }
+        "dr_phi_over_beta" => Some(Getter::Num(stored!(dynamics.dr_phi_over_beta))),
+        "n_alpha" => Some(Getter::Num(stored!(dynamics.n_alpha))),
+        "cap" => Some(Getter::Num(stored!(dynamics.cap))),
         "roll_spiral_coupled" => flag(|a| a.dynamics.roll_spiral_coupled),
         "sp_damping_cs25_ok" => flag(|a| a.dynamics.sp_damping_cs25_ok),
         "sp_damping_mil9490_ok" => flag(|a| a.dynamics.sp_damping_mil9490_ok),
@@ -131,11 +221,28 @@ fn matrix(name: &str) -> Option<Getter> {
     if i >= 4 || j >= cols {
         return None;
     }
-    let f: Num = match key {
-        "a_long" => Box::new(move |a| Some(a.dynamics.long.a[i][j])),
-        "b_long" => Box::new(move |a| Some(a.dynamics.long.b[i][j])),
-        "a_lat" => Box::new(move |a| Some(a.dynamics.lat.a[i][j])),
-        _ => Box::new(move |a| Some(a.dynamics.lat.b[i][j])),
+    use std::mem::offset_of;
+    let f = match key {
+        "a_long" => Num::element(
+            offset_of!(Analysis, dynamics.long.a),
+            |a| &a.dynamics.long.a,
+            (i, j),
+        ),
+        "b_long" => Num::element(
+            offset_of!(Analysis, dynamics.long.b),
+            |a| &a.dynamics.long.b,
+            (i, j),
+        ),
+        "a_lat" => Num::element(
+            offset_of!(Analysis, dynamics.lat.a),
+            |a| &a.dynamics.lat.a,
+            (i, j),
+        ),
+        _ => Num::element(
+            offset_of!(Analysis, dynamics.lat.b),
+            |a| &a.dynamics.lat.b,
+            (i, j),
+        ),
     };
     Some(Getter::Num(f))
 }
@@ -149,24 +256,30 @@ fn mode(name: &str) -> Option<Getter> {
             .any(|f| f.0 == field)
             .then_some((m, field))
     })?;
-    let num = |f: fn(&ModeColumns) -> Option<f64>| {
-        Some(Getter::Num(Box::new(move |a: &Analysis| {
-            f(&a.dynamics.modes[m])
-        })))
-    };
+    macro_rules! stored_mode {
+        ($($path:ident).+) => {
+            Some(Getter::Num(Num::of_mode(
+                m,
+                std::mem::offset_of!(ModeColumns, $($path).+),
+                |c: &ModeColumns| &c.$($path).+,
+            )))
+        };
+    }
     match field {
-        "eig_re" => num(|c| Some(c.exact.eig_re)),
-        "eig_im" => num(|c| Some(c.exact.eig_im)),
-        "omega0" => num(|c| c.exact.omega0),
-        "damping" => num(|c| c.exact.damping),
-        "period" => num(|c| c.exact.period()),
-        "time_to_half" => num(|c| c.exact.time_to_half),
-        "time_to_double" => num(|c| c.exact.time_to_double),
-        "time_constant" => num(|c| c.exact.time_constant),
-        "eig_re_approx" => num(|c| Some(c.approx.eig_re)),
-        "eig_im_approx" => num(|c| Some(c.approx.eig_im)),
-        "omega0_approx" => num(|c| c.approx.omega0),
-        "damping_approx" => num(|c| c.approx.damping),
+        "eig_re" => stored_mode!(exact.eig_re),
+        "eig_im" => stored_mode!(exact.eig_im),
+        "omega0" => stored_mode!(exact.omega0),
+        "damping" => stored_mode!(exact.damping),
+        "period" => Some(Getter::Num(Num::computed(move |a| {
+            a.dynamics.modes[m].exact.period()
+        }))),
+        "time_to_half" => stored_mode!(exact.time_to_half),
+        "time_to_double" => stored_mode!(exact.time_to_double),
+        "time_constant" => stored_mode!(exact.time_constant),
+        "eig_re_approx" => stored_mode!(approx.eig_re),
+        "eig_im_approx" => stored_mode!(approx.eig_im),
+        "omega0_approx" => stored_mode!(approx.omega0),
+        "damping_approx" => stored_mode!(approx.damping),
         "ambiguous" => Some(Getter::Bool(Box::new(move |a| {
             a.dynamics.modes[m].exact.ambiguous
         }))),
@@ -191,8 +304,8 @@ pub fn getter(column: &str) -> Option<Getter> {
     if let Some(g) = number(column) {
         return Some(g);
     }
-    if let Some(f) = ComponentColumns::getter(column) {
-        return Some(Getter::Num(Box::new(move |a| Some(f(&a.parts)))));
+    if let Some((offset, witness)) = ComponentColumns::field(column) {
+        return Some(Getter::Num(Num::of_part(offset, witness)));
     }
     dynamics_scalar(column)
         .or_else(|| matrix(column))
