@@ -649,6 +649,47 @@ mod tests {
         }
     }
 
+    /// Every relation's text is the `format!` template it stands for.
+    #[test]
+    fn reasons_read_as_their_templates() {
+        let (v, lo, hi) = (0.3456, 0.35, 1.3);
+        let reason = |relation, source| Reason {
+            quantity: "D",
+            value: v,
+            relation,
+            source,
+        };
+        let cases = [
+            (
+                Relation::Within(lo, hi),
+                format!("D = {v:.3} within {lo}–{hi} (Table IV)"),
+            ),
+            (
+                Relation::Outside(lo, hi),
+                format!("D = {v:.3} outside {lo}–{hi} (Table IV)"),
+            ),
+            (
+                Relation::AtLeast(lo),
+                format!("D = {v:.3} ≥ {lo} (Table IV)"),
+            ),
+            (Relation::Below(lo), format!("D = {v:.3} < {lo} (Table IV)")),
+            (
+                Relation::AtMost(hi),
+                format!("D = {v:.3} ≤ {hi} (Table IV)"),
+            ),
+            (Relation::Above(hi), format!("D = {v:.3} > {hi} (Table IV)")),
+            (Relation::Text, "D (Table IV)".to_string()),
+        ];
+        for (relation, text) in cases {
+            assert_eq!(reason(relation, "Table IV").to_string(), text);
+        }
+        assert_eq!(
+            reason(Relation::AtLeast(lo), "").to_string(),
+            format!("D = {v:.3} ≥ {lo}")
+        );
+        assert_eq!(reason(Relation::Text, "").to_string(), "D");
+    }
+
     fn pair(sigma: f64, omega: f64) -> Mode {
         Mode::from_poles(&[C64::new(sigma, omega), C64::new(sigma, -omega)])
     }
