@@ -762,13 +762,19 @@ fn to_arrow(s: &polars::prelude::Series) -> Result<ArrayRef> {
 mod tests {
     use super::*;
 
+    /// An empty folder of this test process.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("stabsweep-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     /// A replaced file is swapped in place and its old version freed, including old versions
     /// a killed process left under another process id.
     #[test]
     fn replace_swaps_the_file_and_frees_old_versions() {
-        let dir = std::env::temp_dir().join(format!("stabsweep-replace-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("replace");
         let (tmp, fin) = (dir.join(".map.csv.tmp"), dir.join("map.csv"));
         std::fs::write(&fin, "old").unwrap();
         std::fs::write(dir.join(".map.csv.replaced.1"), "left by a killed run").unwrap();
@@ -853,9 +859,7 @@ mod tests {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     #[test]
     fn exchange_swaps_two_files() {
-        let dir = std::env::temp_dir().join(format!("stabsweep-exchange-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("exchange");
         let (a, b) = (dir.join("a"), dir.join("b"));
         std::fs::write(&a, "first").unwrap();
         std::fs::write(&b, "second").unwrap();
