@@ -86,11 +86,13 @@ impl Num {
     pub fn read(&self, a: &Analysis) -> Option<f64> {
         let base = (a as *const Analysis).cast::<u8>();
         match &self.0 {
-            // SAFETY: `Value` and `Optional` are made only by the constructors above, from
-            // `offset_of!` of a field of that very type (a witness through the same path makes
-            // the compiler check the type) plus, for an element of an array, its index below
-            // the array's length times the element's size. So the read is in bounds, aligned
-            // and of an initialised value of the type read.
+            // SAFETY: `Value` and `Optional` are made only by the constructors above, each
+            // called through a macro (`stored!`, `element!`, `stored_mode!`) or
+            // `ComponentColumns::field` that takes the offset (`offset_of!`) and the witness
+            // from one and the same field path, so the witness makes the compiler check the
+            // field's type; an element of an array adds its index, checked against the
+            // array's length, times the element's size. So the read is in bounds, aligned and
+            // of an initialised value of the type read.
             NumRepr::Value(offset) => Some(unsafe { base.add(*offset).cast::<f64>().read() }),
             NumRepr::Optional(offset) => unsafe { base.add(*offset).cast::<Option<f64>>().read() },
             NumRepr::Computed(f) => f(a),
@@ -221,28 +223,21 @@ fn matrix(name: &str) -> Option<Getter> {
     if i >= 4 || j >= cols {
         return None;
     }
-    use std::mem::offset_of;
+    // The offset and the witness come from the same path.
+    macro_rules! element {
+        ($($path:ident).+) => {
+            Num::element(
+                std::mem::offset_of!(Analysis, $($path).+),
+                |a: &Analysis| &a.$($path).+,
+                (i, j),
+            )
+        };
+    }
     let f = match key {
-        "a_long" => Num::element(
-            offset_of!(Analysis, dynamics.long.a),
-            |a| &a.dynamics.long.a,
-            (i, j),
-        ),
-        "b_long" => Num::element(
-            offset_of!(Analysis, dynamics.long.b),
-            |a| &a.dynamics.long.b,
-            (i, j),
-        ),
-        "a_lat" => Num::element(
-            offset_of!(Analysis, dynamics.lat.a),
-            |a| &a.dynamics.lat.a,
-            (i, j),
-        ),
-        _ => Num::element(
-            offset_of!(Analysis, dynamics.lat.b),
-            |a| &a.dynamics.lat.b,
-            (i, j),
-        ),
+        "a_long" => element!(dynamics.long.a),
+        "b_long" => element!(dynamics.long.b),
+        "a_lat" => element!(dynamics.lat.a),
+        _ => element!(dynamics.lat.b),
     };
     Some(Getter::Num(f))
 }
