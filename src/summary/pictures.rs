@@ -17,6 +17,12 @@ fn domain(e: impl std::fmt::Display) -> Error {
 }
 
 fn read(out: &Path, name: &str) -> Result<Option<DataFrame>> {
+    read_columns(out, name, None)
+}
+
+/// [`read`], only the named columns (the stability map of a 10-million-case study is 1.2 GB
+/// with all of its columns in memory).
+fn read_columns(out: &Path, name: &str, columns: Option<&[&str]>) -> Result<Option<DataFrame>> {
     let p = out.join("summaries").join(format!("{name}.parquet"));
     if !p.exists() {
         return Ok(None);
@@ -25,7 +31,10 @@ fn read(out: &Path, name: &str) -> Result<Option<DataFrame>> {
         path: p.display().to_string(),
         source,
     })?;
-    let df = ParquetReader::new(f).finish().map_err(domain)?;
+    let df = ParquetReader::new(f)
+        .with_columns(columns.map(|c| c.iter().map(|n| n.to_string()).collect()))
+        .finish()
+        .map_err(domain)?;
     Ok((df.height() > 0).then_some(df))
 }
 
@@ -296,18 +305,28 @@ fn tail_sizing(run: &mut Run) -> Result<()> {
 
 /// The stability map with its boundaries and the shipped aircraft.
 fn stability_map(run: &mut Run) -> Result<()> {
-    let Some(df) = read(run.out, "stability_map")? else {
+    let columns = [
+        "minus_croll_beta",
+        "cn_beta",
+        "spiral_stable",
+        "dutch_roll_stable",
+    ];
+    let Some(df) = read_columns(run.out, "stability_map", Some(&columns))? else {
         return Ok(());
     };
+    // At most 20 000 points are drawn (every k-th case), taken before the columns are
+    // copied out (the whole map of design_space would be 0.6 GB of them).
+    let step = (df.height() / 20_000).max(1);
+    let every: Vec<IdxSize> = (0..df.height() as IdxSize).step_by(step).collect();
+    let df = df
+        .take(&IdxCa::from_vec("every".into(), every))
+        .map_err(domain)?;
     let (x, y) = (f64s(&df, "minus_croll_beta")?, f64s(&df, "cn_beta")?);
     let (ss, ds) = (
         bools(&df, "spiral_stable")?,
         bools(&df, "dutch_roll_stable")?,
     );
-    // At most 20 000 points are drawn (every k-th case).
-    let step = (x.len() / 20_000).max(1);
     let points: Vec<MapPoint> = (0..x.len())
-        .step_by(step)
         .filter_map(|i| {
             Some(MapPoint {
                 minus_croll_beta: x[i]?,
@@ -318,7 +337,11 @@ fn stability_map(run: &mut Run) -> Result<()> {
         })
         .collect();
     let (mut spiral, mut dutch) = (Vec::new(), Vec::new());
-    if let Some(b) = read(run.out, "stability_boundaries")? {
+    if let Some(b) = read_columns(
+        run.out,
+        "stability_boundaries",
+        Some(&["boundary", "minus_croll_beta", "cn_beta"]),
+    )? {
         let kind = strs(&b, "boundary")?;
         let (bx, by) = (f64s(&b, "minus_croll_beta")?, f64s(&b, "cn_beta")?);
         for i in 0..kind.len() {
