@@ -388,18 +388,26 @@ where
             )
             .map_err(err)?;
     }
+    // A study over more axes than the two of a line gives a cloud of boundary points rather
+    // than two curves (design_space: 1.58 million); drawn at full size they would hide every
+    // case, so many points are drawn small.
+    let (cross, cross_width, triangle) = if spiral.len() + dutch.len() > 2_000 {
+        (2, 1, 2)
+    } else {
+        (5, 2, 6)
+    };
     chart
         .draw_series(
             spiral
                 .iter()
-                .map(|&(x, y)| Cross::new((x, y), 5, BLACK.stroke_width(2))),
+                .map(|&(x, y)| Cross::new((x, y), cross, BLACK.stroke_width(cross_width))),
         )
         .map_err(err)?;
     chart
         .draw_series(
             dutch
                 .iter()
-                .map(|&(x, y)| TriangleMarker::new((x, y), 6, BLUE.filled())),
+                .map(|&(x, y)| TriangleMarker::new((x, y), triangle, BLUE.filled())),
         )
         .map_err(err)?;
     chart

@@ -344,7 +344,9 @@ fn stability_map(run: &mut Run) -> Result<()> {
     )? {
         let kind = strs(&b, "boundary")?;
         let (bx, by) = (f64s(&b, "minus_croll_beta")?, f64s(&b, "cn_beta")?);
-        for i in 0..kind.len() {
+        // At most about 20 000 boundary points are drawn, as for the cases.
+        let step = (kind.len() / 20_000).max(1);
+        for i in (0..kind.len()).step_by(step) {
             if let (Some(px), Some(py)) = (bx[i], by[i]) {
                 if kind[i] == "spiral" {
                     spiral.push((px, py))
