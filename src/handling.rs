@@ -121,19 +121,30 @@ fn write_thousandths(f: &mut std::fmt::Formatter<'_>, negative: bool, k: u64) ->
 /// Fast path: below 10⁹ the product x·1000 is off the exact value by less than 10⁻⁷, so
 /// rounding it gives the same thousandths unless it lies within 10⁻⁶ of a half; those and
 /// everything else go to `core::fmt`.
+#[derive(Clone, Copy)]
 struct Fixed3(f64);
 
-impl std::fmt::Display for Fixed3 {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl Fixed3 {
+    /// The sign and the thousandths that the fast path writes; `None` where `core::fmt` does.
+    fn thousandths(self) -> Option<(bool, u64)> {
         let x = self.0;
         if x.is_finite() && x.abs() < 1e6 {
             let scaled = (x * 1000.0).abs();
             let frac = scaled - scaled.floor();
             if (frac - 0.5).abs() > 1e-6 {
-                return write_thousandths(f, x.is_sign_negative(), scaled.round() as u64);
+                return Some((x.is_sign_negative(), scaled.round() as u64));
             }
         }
-        write!(f, "{x:.3}")
+        None
+    }
+}
+
+impl std::fmt::Display for Fixed3 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.thousandths() {
+            Some((negative, k)) => write_thousandths(f, negative, k),
+            None => write!(f, "{:.3}", self.0),
+        }
     }
 }
 
@@ -166,6 +177,46 @@ impl std::fmt::Display for Short {
             }
         }
         write!(f, "{x}")
+    }
+}
+
+/// What a [`Reason`]'s text is made of, as words: equal keys, equal texts. The value enters
+/// as the sign and thousandths it is written with, so the reasons of neighbouring cases share
+/// a key (a table with every column has a few hundred distinct texts per reason column in
+/// tens of thousands of rows). The static strings enter by address and length: the same
+/// string, the same text (two copies of one literal only miss).
+pub type ReasonKey = [u64; 8];
+
+impl Reason {
+    /// The key of this reason's text; `None` when its value is not written by the fast path
+    /// of [`Fixed3`] (those are formatted every time).
+    pub fn text_key(&self) -> Option<ReasonKey> {
+        let (negative, k) = match self.relation {
+            Relation::Text => (false, 0),
+            _ => Fixed3(self.value).thousandths()?,
+        };
+        let (tag, lo, hi) = match self.relation {
+            Relation::Within(lo, hi) => (1, lo, hi),
+            Relation::Outside(lo, hi) => (2, lo, hi),
+            Relation::AtLeast(x) => (3, x, 0.0),
+            Relation::Below(x) => (4, x, 0.0),
+            Relation::AtMost(x) => (5, x, 0.0),
+            Relation::Above(x) => (6, x, 0.0),
+            Relation::Text => (7, 0.0, 0.0),
+        };
+        let words = |s: &'static str| (s.as_ptr() as u64, s.len() as u64);
+        let (q_ptr, q_len) = words(self.quantity);
+        let (s_ptr, s_len) = words(self.source);
+        Some([
+            q_ptr,
+            q_len,
+            s_ptr,
+            s_len,
+            tag | u64::from(negative) << 8,
+            k,
+            lo.to_bits(),
+            hi.to_bits(),
+        ])
     }
 }
 

@@ -4,8 +4,11 @@
 //! results are the same bit for bit, whatever the order, the thread or the sharding of the
 //! cases; only the time changes (the power functions were 3 % of a case, perf).
 //!
+//! The level reasons' texts are remembered the same way, by what decides them.
+//!
 //! The physics modules stay free of state: the memos sit here, between them and the analysis.
 
+use crate::handling::{Reason, ReasonKey};
 use crate::physics::atmosphere::{self, Atmosphere};
 use std::cell::Cell;
 
@@ -70,6 +73,51 @@ pub fn powf(base: f64, exponent: f64) -> f64 {
     })
 }
 
+/// Entries of the reason-text memo (direct-mapped, per thread): the distinct texts of a
+/// results file's five level-reason columns within a few hundred neighbouring cases.
+const REASON_SLOTS: usize = 1024;
+
+thread_local! {
+    static REASONS: std::cell::RefCell<Vec<Option<(ReasonKey, String)>>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Appends `reason`'s text (its `Display`) to `out`, remembered per thread by its
+/// [`Reason::text_key`]: formatting the five level reasons of a row with every column was a
+/// tenth of such a run (perf), and neighbouring cases mostly repeat them.
+pub fn reason_text(reason: &Reason, out: &mut String) {
+    use std::fmt::Write;
+    let Some(key) = reason.text_key() else {
+        let _ = write!(out, "{reason}");
+        return;
+    };
+    let hash = key.iter().fold(0u64, |h, &w| {
+        (h.rotate_left(23) ^ w).wrapping_mul(0x9e37_79b9_7f4a_7c15)
+    });
+    let slot = (hash >> (64 - REASON_SLOTS.trailing_zeros())) as usize;
+    REASONS.with_borrow_mut(|table| {
+        if table.is_empty() {
+            table.resize(REASON_SLOTS, None);
+        }
+        match &mut table[slot] {
+            Some((k, text)) if *k == key => out.push_str(text),
+            entry => {
+                let start = out.len();
+                let _ = write!(out, "{reason}");
+                let text = &out[start..];
+                match entry {
+                    Some((k, kept)) => {
+                        *k = key;
+                        kept.clear();
+                        kept.push_str(text);
+                    }
+                    None => *entry = Some((key, text.to_owned())),
+                }
+            }
+        }
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,6 +148,44 @@ mod tests {
             assert_eq!(isa(h), atmosphere::isa(h));
         }
         assert!(isa(1e9).is_err());
+        // Reason texts: every relation, values that share thousandths, values the fast path
+        // leaves to `core::fmt` (halves, NaN, 10⁶), and enough of them to evict entries.
+        use crate::handling::Relation;
+        let relations = [
+            Relation::Within(0.3, 2.0),
+            Relation::Within(0.3, 2.5),
+            Relation::Within(0.35, 2.0),
+            Relation::Outside(0.3, 2.0),
+            Relation::AtLeast(0.04),
+            Relation::AtLeast(0.05),
+            Relation::Below(0.04),
+            Relation::AtMost(1.4),
+            Relation::Above(1.4),
+            Relation::Text,
+        ];
+        let mut values: Vec<f64> = (0..4_000).map(|k| -1.0 + 0.000_37 * k as f64).collect();
+        values.extend([0.0005, -0.0, 0.0, f64::NAN, f64::INFINITY, 1e6, 12.3455]);
+        for round in 0..2 {
+            // The parts innermost: a key that left one out would find its neighbour's text.
+            for &value in &values {
+                for &relation in &relations {
+                    for quantity in ["D", "TR", "T2", "D·ω0"] {
+                        for source in ["Table IV", "Table VI", ""] {
+                            let reason = Reason {
+                                quantity,
+                                value,
+                                relation,
+                                source,
+                            };
+                            let mut got = String::from("previous text; ");
+                            reason_text(&reason, &mut got);
+                            let want = format!("previous text; {reason}");
+                            assert_eq!(got, want, "round {round}");
+                        }
+                    }
+                }
+            }
+        }
         // Every slot index is in range, and thousands of speeds evict without mixing up.
         for k in 0..5_000 {
             let v = 50.0 + 0.037 * k as f64;

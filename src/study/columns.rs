@@ -536,10 +536,13 @@ impl Rows {
                     Slot::Bool(k) => Arc::new(
                         renew(&mut self.bools[k].1, BooleanBuilder::with_capacity(n)).finish(),
                     ),
-                    Slot::Text(k) => Arc::new(
-                        renew(&mut self.texts[k].1, StringBuilder::with_capacity(n, n * 8))
-                            .finish(),
-                    ),
+                    Slot::Text(k) => {
+                        // As many bytes as this batch took (warnings run to hundreds a row):
+                        // grown by doubling, the value buffer was copied on every growth.
+                        let bytes = self.texts[k].1.values_slice().len();
+                        let fresh = StringBuilder::with_capacity(n, (bytes + bytes / 8).max(n * 8));
+                        Arc::new(renew(&mut self.texts[k].1, fresh).finish())
+                    }
                 }
             })
             .collect();

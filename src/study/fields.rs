@@ -11,7 +11,6 @@
 
 use crate::analysis::{Analysis, ComponentColumns};
 use crate::dynamic_analysis::{MODE_FIELDS, MODES, ModeColumns};
-use std::fmt::Write;
 
 /// Reads a nullable number column: a stored field is read at its place in the record, with no
 /// call; a computed value (a period, a sum) through its function.
@@ -283,9 +282,7 @@ fn mode(name: &str) -> Option<Getter> {
         }))),
         "level_reason" => Some(Getter::Text(Box::new(move |a, s| {
             match &a.dynamics.modes[m].rating {
-                Some(r) => {
-                    let _ = write!(s, "{}", r.reason);
-                }
+                Some(r) => crate::memo::reason_text(&r.reason, s),
                 None => s.push_str("not rated: mode identity ambiguous"),
             }
         }))),
