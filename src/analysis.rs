@@ -14,6 +14,7 @@ use crate::physics::swept_wing::{self, Surface, Sweep};
 use crate::physics::tail_sizing::Scissor;
 use serde::Serialize;
 use std::f64::consts::PI;
+use std::fmt::Write;
 
 /// Flight condition of an analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -479,14 +480,32 @@ pub fn thrust_max(ac: &Aircraft, rho: f64, v: f64) -> f64 {
 /// Warnings in words, formatted only when asked for (study runs usually do not need them).
 struct Warnings {
     on: bool,
+    /// The strings of the previous case's warnings (reused), then this case's first `used`.
     list: Vec<String>,
+    used: usize,
 }
 
 impl Warnings {
-    fn add(&mut self, text: impl FnOnce() -> String) {
+    /// Writes one warning, into a string kept from an earlier case where there is one (a
+    /// table with every column formats a few warnings a case: a fresh string for each was a
+    /// few per cent of such a run).
+    fn add(&mut self, text: impl FnOnce(&mut String) -> std::fmt::Result) {
         if self.on {
-            self.list.push(text());
+            if self.used == self.list.len() {
+                self.list.push(String::new());
+            }
+            let line = &mut self.list[self.used];
+            line.clear();
+            // Writing into a `String` cannot fail.
+            let _ = text(line);
+            self.used += 1;
         }
+    }
+
+    /// The warnings written, in order.
+    fn into_list(mut self) -> Vec<String> {
+        self.list.truncate(self.used);
+        self.list
     }
 }
 
@@ -772,12 +791,11 @@ pub fn analyze_into(
     let weight = ac.mass.mass * G0;
     let x_cg = ac.cg.x_over_mac;
     let given = &ac.derivatives;
-    // The previous case's list is reused (cleared): no allocation once it has grown.
-    let mut list = std::mem::take(&mut out.warnings);
-    list.clear();
+    // The previous case's strings are written over: no allocation once they have grown.
     let mut warnings = Warnings {
         on: with_warnings,
-        list,
+        list: std::mem::take(&mut out.warnings),
+        used: 0,
     };
 
     // ---- Longitudinal (the estimates, given values and trim are in `trimmed`).
@@ -866,8 +884,9 @@ pub fn analyze_into(
 
     // ---- Warnings: results outside the usual range.
     if mach > polar.drag_divergence_mach(cl) {
-        warnings.add(|| {
-            format!(
+        warnings.add(|w| {
+            write!(
+                w,
                 "Mach {mach:.3} beyond drag divergence (MDD {:.3}): wave drag {:.4}",
                 polar.drag_divergence_mach(cl),
                 polar.wave_drag(cl, mach)
@@ -875,24 +894,31 @@ pub fn analyze_into(
         });
     }
     if static_margin < 0.0 {
-        warnings.add(|| format!("negative static margin {static_margin:.3}: statically unstable (CG behind the neutral point)"));
+        warnings.add(|w| write!(w, "negative static margin {static_margin:.3}: statically unstable (CG behind the neutral point)"));
     } else if static_margin < ac.requirements.min_static_margin {
-        warnings.add(|| {
-            format!(
+        warnings.add(|w| {
+            write!(
+                w,
                 "static margin {static_margin:.3} below the required minimum {:.3}",
                 ac.requirements.min_static_margin
             )
         });
     }
     if static_margin_free < 0.0 {
-        warnings.add(|| format!("negative stick-free static margin {static_margin_free:.3}"));
+        warnings.add(|w| {
+            write!(
+                w,
+                "negative stick-free static margin {static_margin_free:.3}"
+            )
+        });
     }
     if x_mp < x_cg {
-        warnings.add(|| "CG behind the manoeuvre point: manoeuvre unstable".into());
+        warnings.add(|w| w.write_str("CG behind the manoeuvre point: manoeuvre unstable"));
     }
     if trim.eta < ht.elevator_min_deg || trim.eta > ht.elevator_max_deg {
-        warnings.add(|| {
-            format!(
+        warnings.add(|w| {
+            write!(
+                w,
                 "trim elevator {:.1}° outside the limits {:.0}°…{:.0}°: no trim with the elevator",
                 deg(trim.eta),
                 deg(ht.elevator_min_deg),
@@ -901,47 +927,53 @@ pub fn analyze_into(
         });
     }
     if cl > ac.high_lift.cl_max_wf {
-        warnings.add(|| {
-            format!(
+        warnings.add(|w| {
+            write!(
+                w,
                 "trim CL {cl:.2} exceeds (CLWF)max with flaps {:.2}: below stall speed",
                 ac.high_lift.cl_max_wf
             )
         });
     }
     if sf.trim_speed(rho).is_none() {
-        warnings.add(|| {
-            "no trim speed: stick-free margin and Cm0 have opposite signs (Eq. 3.50)".into()
+        warnings.add(|w| {
+            w.write_str("no trim speed: stick-free margin and Cm0 have opposite signs (Eq. 3.50)")
         });
     }
     if cg_fwd > cg_aft {
-        warnings.add(|| format!("tail too small for any CG range: forward limit {cg_fwd:.3} behind aft limit {cg_aft:.3}"));
+        warnings.add(|w| write!(w, "tail too small for any CG range: forward limit {cg_fwd:.3} behind aft limit {cg_aft:.3}"));
     } else if x_cg < cg_fwd || x_cg > cg_aft {
-        warnings.add(|| {
-            format!(
+        warnings.add(|w| {
+            write!(
+                w,
                 "CG {x_cg:.3} outside the admissible range {cg_fwd:.3}…{cg_aft:.3} of this tail"
             )
         });
     }
     if ld.cn_beta <= 0.0 {
-        warnings.add(|| format!("Cnβ = {:.4} ≤ 0: directionally unstable", ld.cn_beta));
+        warnings.add(|w| write!(w, "Cnβ = {:.4} ≤ 0: directionally unstable", ld.cn_beta));
     }
     if ld.croll_beta >= 0.0 {
-        warnings.add(|| format!("Clβ = {:.4} ≥ 0: no dihedral effect", ld.croll_beta));
+        warnings.add(|w| write!(w, "Clβ = {:.4} ≥ 0: no dihedral effect", ld.croll_beta));
     }
     if spiral < 0.0 {
-        warnings.add(|| "spiral unstable: Clβ Cnr − Cnβ Clr < 0 (Eq. 4.58)".into());
+        warnings.add(|w| w.write_str("spiral unstable: Clβ Cnr − Cnβ Clr < 0 (Eq. 4.58)"));
     }
     if let Some(vc) = v_rev {
         if v >= vc {
-            warnings.add(|| {
-                format!("speed above the aileron-reversal speed {vc:.1} m/s: ailerons reversed")
+            warnings.add(|w| {
+                write!(
+                    w,
+                    "speed above the aileron-reversal speed {vc:.1} m/s: ailerons reversed"
+                )
             });
         }
     }
     if let Some([_, zeta, _]) = engine_out.and_then(|e| e.wings_level) {
         if zeta.abs() > vt.rudder_limit_deg {
-            warnings.add(|| {
-                format!(
+            warnings.add(|w| {
+                write!(
+                    w,
                     "engine out: rudder {:.1}° beyond its limit {:.0}° at this speed",
                     deg(zeta),
                     deg(vt.rudder_limit_deg)
@@ -959,13 +991,13 @@ pub fn analyze_into(
         f64::INFINITY
     };
     if thrust_trim < 0.0 {
-        warnings.add(|| format!(
+        warnings.add(|w| write!(w,
             "trim needs negative thrust ({:.0} N): no steady descent at this climb angle without drag devices",
             thrust_trim
         ));
     }
     if throttle_trim > 1.0 {
-        warnings.add(|| format!("trim needs {:.0} % of the available thrust: no steady flight at this speed and climb angle", 100.0 * throttle_trim));
+        warnings.add(|w| write!(w, "trim needs {:.0} % of the available thrust: no steady flight at this speed and climb angle", 100.0 * throttle_trim));
     }
     let cm_alpha_dot = given.cm_alpha_dot.unwrap_or_else(|| lon.cm_alpha_dot(x_cg));
     let cl_alpha_dot = given.cl_alpha_dot.unwrap_or_else(|| lon.cl_alpha_dot(x_cg));
@@ -1024,20 +1056,22 @@ pub fn analyze_into(
         .zip(&dynamics.modes)
     {
         if mc.exact.time_to_double.is_some() {
-            warnings.add(|| {
-                format!(
+            warnings.add(|w| {
+                write!(
+                    w,
                     "{name} unstable (time to double {:.1} s)",
                     mc.exact.time_to_double.unwrap_or(f64::NAN)
                 )
             });
         }
         if mc.exact.ambiguous {
-            warnings.add(|| format!("{name}: mode identity ambiguous"));
+            warnings.add(|w| write!(w, "{name}: mode identity ambiguous"));
         }
     }
     if dynamics.level_overall > 1 {
-        warnings.add(|| {
-            format!(
+        warnings.add(|w| {
+            write!(
+                w,
                 "handling qualities Level {} overall (see the levels section)",
                 dynamics.level_overall
             )
@@ -1148,7 +1182,7 @@ pub fn analyze_into(
     out.turn_xi_deg = turn.map(|t| deg(t[0]));
     out.turn_zeta_deg = turn.map(|t| deg(t[1]));
     out.given_derivatives = given_derivatives;
-    out.warnings = warnings.list;
+    out.warnings = warnings.into_list();
     Ok(())
 }
 
