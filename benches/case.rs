@@ -190,12 +190,9 @@ fn write_rows(b: Bencher, set: &str) {
     let per_batch = batch_rows(cols.len());
     b.counter(divan::counter::ItemsCount::new(8192usize))
         .bench(|| {
-            let mut w = stabsweep::study::part_writer::PartWriter::try_new(
-                Vec::new(),
-                schema.clone(),
-                props.clone(),
-            )
-            .unwrap();
+            let mut w =
+                stabsweep::study::runner::part_writer(Vec::new(), schema.clone(), props.clone())
+                    .unwrap();
             let mut rows = Rows::new(&cols, schema.clone(), 2, None, per_batch).unwrap();
             for ((c, a), v) in cases.iter().zip(&values) {
                 let refs: Vec<&stabsweep::aircraft::setter::AxisValue> = v.iter().collect();

@@ -127,6 +127,18 @@ impl<W: Write + Send> PartWriter<W> {
         })
     }
 
+    /// Compresses the float columns' pages at zstd level `level` (negative: zstd's fast
+    /// levels) instead of the properties' level. The file is the same to a reader: a page
+    /// names its codec, not the level. At the fast levels zstd stores literals without Huffman
+    /// coding, which buys nothing on the noise of the mantissa bytes in byte-stream-split
+    /// pages (measured in `writer_props`'s caller).
+    pub fn with_float_zstd_level(mut self, level: i32) -> Result<Self> {
+        self.compressor
+            .set_compression_level(level)
+            .map_err(|e| ParquetError::External(Box::new(e)))?;
+        Ok(self)
+    }
+
     /// Appends a batch; a row group is closed whenever it holds the properties' maximum row
     /// count (a batch is split across groups as `ArrowWriter` splits it).
     pub fn write(&mut self, batch: &RecordBatch) -> Result<()> {
@@ -659,13 +671,22 @@ mod tests {
     /// with several pages per chunk and batches split across row groups.
     #[test]
     fn part_files_read_back_as_the_crates_own() {
-        for (page_bytes, group_rows) in [(1 << 20, 5_000), (4_096, 1_700), (64, 100_000)] {
+        // The float pages at the properties' level, and at a fast one (negative).
+        for (page_bytes, group_rows, float_level) in [
+            (1 << 20, 5_000, None),
+            (4_096, 1_700, None),
+            (64, 100_000, None),
+            (4_096, 1_700, Some(-1)),
+        ] {
             let batches: Vec<RecordBatch> =
                 (0..4).map(|k| batch(k, 1_000 + 337 * k as usize)).collect();
             let props = props(page_bytes, group_rows);
             let mut theirs =
                 ArrowWriter::try_new(Vec::new(), schema(), Some(props.clone())).unwrap();
             let mut ours = PartWriter::try_new(Vec::new(), schema(), props).unwrap();
+            if let Some(level) = float_level {
+                ours = ours.with_float_zstd_level(level).unwrap();
+            }
             assert_eq!(ours.fast.iter().filter(|f| f.is_some()).count(), 7);
             for b in &batches {
                 theirs.write(b).unwrap();

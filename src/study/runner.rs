@@ -363,7 +363,7 @@ pub fn sample_cost(
         )
         .map_err(Error::Domain)?;
         let mut writer =
-            PartWriter::try_new(Vec::new(), schema.clone(), props.clone()).map_err(encoding)?;
+            part_writer(Vec::new(), schema.clone(), props.clone()).map_err(encoding)?;
         let mut failed = 0;
         let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
         for case in cases {
@@ -437,8 +437,7 @@ impl Part {
         let name = format!("part-{chunk:06}.parquet");
         let tmp = dir.join(format!(".{name}.tmp"));
         let file = std::fs::File::create(&tmp).map_err(io(&tmp))?;
-        let writer =
-            PartWriter::try_new(file, sh.schema.clone(), sh.props.clone()).map_err(pq(&tmp))?;
+        let writer = part_writer(file, sh.schema.clone(), sh.props.clone()).map_err(pq(&tmp))?;
         let rows = Rows::new(
             &sh.cols,
             sh.schema.clone(),
@@ -554,6 +553,23 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
         serde_json::to_string(&rec).unwrap_or_default().as_bytes(),
     )?;
     Ok(rec)
+}
+
+/// zstd level of the float columns' pages. Level −1, zstd's first fast level, against the
+/// properties' level 1 (eighth session, 300,000 cases, one thread, medians of five): with
+/// every column 1.81 s of CPU against 1.90 s and 207.1 against 207.5 MB; with the default
+/// columns 0.82 against 0.83 s and 41.93 against 41.98 MB. Levels −2 and −4 were no faster
+/// and gave larger files.
+pub const FLOAT_ZSTD_LEVEL: i32 = -1;
+
+/// A part file's writer: [`PartWriter`] with the settings of [`writer_props`] and
+/// [`FLOAT_ZSTD_LEVEL`].
+pub fn part_writer<W: std::io::Write + Send>(
+    sink: W,
+    schema: Arc<arrow_schema::Schema>,
+    props: WriterProperties,
+) -> parquet::errors::Result<PartWriter<W>> {
+    PartWriter::try_new(sink, schema, props)?.with_float_zstd_level(FLOAT_ZSTD_LEVEL)
 }
 
 /// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1,
