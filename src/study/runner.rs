@@ -593,6 +593,12 @@ pub fn writer_props(
             rows.min((4_194_304 / cols.len().max(1)).clamp(8_192, 65_536)),
         ))
         .set_key_value_metadata(Some(kv));
+    // Case numbers rise by one from row to row: delta-coded they take a few bytes a page
+    // (dictionary-coded, the crate hashed every one and wrote 2.8 bytes a row).
+    let case_id = ColumnPath::from("case_id");
+    b = b
+        .set_column_encoding(case_id.clone(), Encoding::DELTA_BINARY_PACKED)
+        .set_column_dictionary_enabled(case_id, false);
     for c in cols {
         if c.data_type == arrow_schema::DataType::Float64 {
             let p = ColumnPath::from(c.name.as_str());
