@@ -174,12 +174,13 @@ fn polish(c: &[f64; 4], roots: &mut [C64; 4]) {
 /// quadratically at a simple root, so after a step smaller than 10⁻⁸|z| the error left is of
 /// the order of 10⁻¹⁶|z| and a second step would not change the root (a multiple root, where
 /// convergence is slower, is left to the residual check of [`eigenvalues`]).
+///
+/// The magnitudes are compared squared (no square roots): |p'| against 10⁻³⁰⁰ as |p'|²
+/// against 10⁻³⁰⁰·10⁻³⁰⁰ would underflow, so a vanishing p' is caught by the step that is not
+/// finite instead (the root is left as it is, as before).
 fn newton(c: &[f64; 4], z: &mut C64) {
     for _ in 0..2 {
         let (p, dp) = eval(c, *z);
-        if abs(dp) < 1e-300 {
-            break;
-        }
         let step = p / dp;
         if !step.re.is_finite() || !step.im.is_finite() {
             break;
@@ -189,7 +190,7 @@ fn newton(c: &[f64; 4], z: &mut C64) {
             next.im = 0.0;
         }
         *z = next;
-        if abs(step) <= 1e-8 * abs(*z) {
+        if step.norm_sqr() <= 1e-16 * z.norm_sqr() {
             break;
         }
     }
