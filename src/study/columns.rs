@@ -11,7 +11,7 @@ use crate::outputs::{OutputKind, kind_of, outputs};
 use arrow_array::builder::{
     ArrayBuilder, BooleanBuilder, Float64Builder, StringBuilder, UInt8Builder, UInt64Builder,
 };
-use arrow_array::{ArrayRef, RecordBatch};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -339,6 +339,7 @@ enum Slot {
     Reason,
     Axis(usize),
     Num(usize),
+    Plain(usize),
     Level(usize),
     Bool(usize),
     Text(usize),
@@ -354,7 +355,11 @@ pub struct Rows {
     reason: StringBuilder,
     /// (study axis index, builder) of every stored axis (the partition axis is not stored).
     axes: Vec<(usize, AxisBuilder)>,
+    /// Computed number columns, through their function.
     nums: Vec<(Num, Float64Builder)>,
+    /// Stored number columns: gathered from `tile` every [`RecordTile::ROWS`] rows.
+    plain: Vec<(StoredNum, Vec<f64>, NullBufferBuilder)>,
+    tile: RecordTile,
     levels: Vec<(Level, UInt8Builder)>,
     bools: Vec<(Flag, BooleanBuilder)>,
     texts: Vec<(Text, StringBuilder)>,
@@ -364,7 +369,8 @@ pub struct Rows {
     capacity: usize,
 }
 
-use super::fields::{Flag, Level, Num, Text};
+use super::fields::{Flag, Level, Num, RecordTile, StoredNum, Text};
+use arrow_buffer::NullBufferBuilder;
 
 impl Rows {
     /// `cols` as made by [`columns`]: three leading columns, the stored axes (`n_axes` study
@@ -384,6 +390,8 @@ impl Rows {
             reason: StringBuilder::with_capacity(capacity, capacity),
             axes: Vec::new(),
             nums: Vec::new(),
+            plain: Vec::new(),
+            tile: RecordTile::new(),
             levels: Vec::new(),
             bools: Vec::new(),
             texts: Vec::new(),
@@ -405,10 +413,20 @@ impl Rows {
                 .ok_or_else(|| format!("no accessor for output column `{}`", c.name))?;
             use super::fields::Getter;
             let slot = match (g, &c.data_type) {
-                (Getter::Num(f), DataType::Float64) => {
-                    rows.nums.push((f, Float64Builder::with_capacity(capacity)));
-                    Slot::Num(rows.nums.len() - 1)
-                }
+                (Getter::Num(f), DataType::Float64) => match f.stored_field() {
+                    Some(field) => {
+                        rows.plain.push((
+                            field,
+                            Vec::with_capacity(capacity),
+                            NullBufferBuilder::new(capacity),
+                        ));
+                        Slot::Plain(rows.plain.len() - 1)
+                    }
+                    None => {
+                        rows.nums.push((f, Float64Builder::with_capacity(capacity)));
+                        Slot::Num(rows.nums.len() - 1)
+                    }
+                },
                 (Getter::Level(f), DataType::UInt8) => {
                     rows.levels.push((f, UInt8Builder::with_capacity(capacity)));
                     Slot::Level(rows.levels.len() - 1)
@@ -455,6 +473,9 @@ impl Rows {
                 (AxisBuilder::Str(b), _) => b.append_null(),
             }
         }
+        if self.tile.push(analysis) {
+            self.gather();
+        }
         match analysis {
             Some(a) => {
                 for (f, b) in &mut self.nums {
@@ -489,6 +510,14 @@ impl Rows {
         }
     }
 
+    /// Moves the tile's stored numbers into their columns.
+    fn gather(&mut self) {
+        for (field, values, nulls) in &mut self.plain {
+            self.tile.gather(*field, values, nulls);
+        }
+        self.tile.clear();
+    }
+
     pub fn len(&self) -> usize {
         self.case_id.len()
     }
@@ -501,6 +530,7 @@ impl Rows {
     /// of the batch's capacity: a finished arrow builder starts again from nothing and grew by
     /// doubling, copying every column about ten times a batch.
     pub fn finish(&mut self) -> Result<RecordBatch, arrow_schema::ArrowError> {
+        self.gather();
         let n = self.capacity;
         fn renew<B>(b: &mut B, fresh: B) -> B {
             std::mem::replace(b, fresh)
@@ -530,6 +560,12 @@ impl Rows {
                     Slot::Num(k) => Arc::new(
                         renew(&mut self.nums[k].1, Float64Builder::with_capacity(n)).finish(),
                     ),
+                    Slot::Plain(k) => {
+                        let (_, values, nulls) = &mut self.plain[k];
+                        let values = std::mem::replace(values, Vec::with_capacity(n));
+                        let nulls = std::mem::replace(nulls, NullBufferBuilder::new(n)).finish();
+                        Arc::new(Float64Array::new(values.into(), nulls))
+                    }
                     Slot::Level(k) => Arc::new(
                         renew(&mut self.levels[k].1, UInt8Builder::with_capacity(n)).finish(),
                     ),

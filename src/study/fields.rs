@@ -303,3 +303,140 @@ pub fn getter(column: &str) -> Option<Getter> {
         .or_else(|| matrix(column))
         .or_else(|| mode(column))
 }
+
+/// A stored number column: its byte offset in [`Analysis`] and whether it is an `Option<f64>`
+/// there; made only from a [`Num`] (so with the same guarantees as [`Num::read`]).
+#[derive(Clone, Copy, Debug)]
+pub struct StoredNum {
+    offset: usize,
+    optional: bool,
+}
+
+impl Num {
+    /// The stored field this column reads, if it is one (not a computed number).
+    pub fn stored_field(&self) -> Option<StoredNum> {
+        match self.0 {
+            NumRepr::Value(offset) => Some(StoredNum {
+                offset,
+                optional: false,
+            }),
+            NumRepr::Optional(offset) => Some(StoredNum {
+                offset,
+                optional: true,
+            }),
+            NumRepr::Computed(_) => None,
+        }
+    }
+}
+
+// The tile keeps records as 8-byte words; a record needing more alignment would not fit.
+const _: () = assert!(std::mem::align_of::<Analysis>() <= std::mem::align_of::<u64>());
+
+/// Whole records of a few consecutive rows, copied byte for byte, from which the stored number
+/// columns are then gathered column by column.
+///
+/// A row with every column stores some 240 numbers into 240 builders, one store and one
+/// length update each, scattered over 240 buffers: 15 % of such a run (perf), bound by those
+/// instructions (prefetching the buffers changed nothing). Copying the record (one `memcpy`
+/// of a few KB) and then filling each column with a short loop over the tile's rows does the
+/// same with a fraction of the instructions; the tile stays in L2.
+pub struct RecordTile {
+    words: Vec<std::mem::MaybeUninit<u64>>,
+    /// Per row: a record was copied (else the row's numbers are null).
+    present: Vec<bool>,
+    /// Rows without a record.
+    absent: usize,
+}
+
+impl RecordTile {
+    /// Rows per tile: 64 records of about 3.5 KB, within L2.
+    pub const ROWS: usize = 64;
+    const WORDS: usize = std::mem::size_of::<Analysis>().div_ceil(8);
+
+    pub fn new() -> Self {
+        RecordTile {
+            words: vec![std::mem::MaybeUninit::uninit(); Self::ROWS * Self::WORDS],
+            present: Vec::with_capacity(Self::ROWS),
+            absent: 0,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.present.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.present.is_empty()
+    }
+
+    /// Adds a row (`None`: no analysis, its numbers are null); true when the tile is full.
+    pub fn push(&mut self, a: Option<&Analysis>) -> bool {
+        let row = self.present.len();
+        assert!(row < Self::ROWS, "record tile full");
+        if let Some(a) = a {
+            let dst = self.words[row * Self::WORDS..].as_mut_ptr().cast::<u8>();
+            // SAFETY: `dst` has room for `WORDS` words (the slice is at least that long), which
+            // hold `size_of::<Analysis>()` bytes; the source is a whole record. The words are
+            // `MaybeUninit`, so copying the record's padding is allowed.
+            unsafe {
+                std::ptr::copy_nonoverlapping(
+                    (a as *const Analysis).cast::<u8>(),
+                    dst,
+                    std::mem::size_of::<Analysis>(),
+                );
+            }
+        }
+        self.present.push(a.is_some());
+        self.absent += usize::from(a.is_none());
+        self.present.len() == Self::ROWS
+    }
+
+    /// Appends column `field` of the tile's rows to `values` and `nulls`.
+    pub fn gather(
+        &self,
+        field: StoredNum,
+        values: &mut Vec<f64>,
+        nulls: &mut arrow_buffer::NullBufferBuilder,
+    ) {
+        let base = self.words.as_ptr().cast::<u8>();
+        let stride = Self::WORDS * 8;
+        // SAFETY (both reads): a present row holds a whole record's bytes at `row * stride`
+        // (8-aligned, so aligned for `Analysis`, whose alignment is at most 8 — checked
+        // above); `field` comes from a `Num`, whose offset is that of an initialised field of
+        // this type in the record (see `Num::read`). Absent rows are not read.
+        let number =
+            |row: usize| unsafe { base.add(row * stride + field.offset).cast::<f64>().read() };
+        let optional = |row: usize| unsafe {
+            base.add(row * stride + field.offset)
+                .cast::<Option<f64>>()
+                .read()
+        };
+        let rows = self.present.len();
+        if self.absent == 0 && !field.optional {
+            values.extend((0..rows).map(number));
+            nulls.append_n_non_nulls(rows);
+            return;
+        }
+        for (row, &present) in self.present.iter().enumerate() {
+            let value = match (present, field.optional) {
+                (false, _) => None,
+                (true, false) => Some(number(row)),
+                (true, true) => optional(row),
+            };
+            values.push(value.unwrap_or(0.0));
+            nulls.append(value.is_some());
+        }
+    }
+
+    /// Empties the tile.
+    pub fn clear(&mut self) {
+        self.present.clear();
+        self.absent = 0;
+    }
+}
+
+impl Default for RecordTile {
+    fn default() -> Self {
+        Self::new()
+    }
+}

@@ -464,13 +464,41 @@ fn collector_columns_equal_the_serialized_record() {
     assert!(analyses.len() >= 6, "too few analyses: {}", analyses.len());
     let mut rows = Rows::new(&cols, schema, 1, None, 16).unwrap();
     let axis = stabsweep::aircraft::setter::AxisValue::Number(60.0);
-    for (i, (_, a)) in analyses.iter().enumerate() {
-        rows.push(i as u64, "ok", None, &[&axis], Some(a));
+    // 150 rows in two batches (more than a record tile of 64, and a partial one at each end),
+    // every seventh a failed case (no analysis: all outputs null), the others cycling through
+    // the analyses.
+    let plan: Vec<Option<usize>> = (0..150)
+        .map(|r| (r % 7 != 3).then_some(r % analyses.len()))
+        .collect();
+    let mut batches = Vec::new();
+    for (r, k) in plan.iter().enumerate() {
+        let a = k.map(|k| &analyses[k].1);
+        rows.push(r as u64, "ok", None, &[&axis], a);
+        if r == 99 {
+            batches.push(rows.finish().unwrap());
+        }
     }
-    let batch = rows.finish().unwrap();
+    batches.push(rows.finish().unwrap());
+    assert_eq!(batches[0].num_rows() + batches[1].num_rows(), plan.len());
+    let jsons: Vec<serde_json::Value> = analyses
+        .iter()
+        .map(|(_, a)| serde_json::to_value(a).unwrap())
+        .collect();
     let (mut nulls, mut values) = (0, 0);
-    for (r, (what, a)) in analyses.iter().enumerate() {
-        let json = serde_json::to_value(a).unwrap();
+    for (row, k) in plan.iter().enumerate() {
+        let (batch, r) = if row < 100 {
+            (&batches[0], row)
+        } else {
+            (&batches[1], row - 100)
+        };
+        let Some(k) = *k else {
+            for c in &cols[4..] {
+                let arr = batch.column_by_name(&c.name).unwrap();
+                assert!(arr.is_null(r), "column {} of failed row {row}", c.name);
+            }
+            continue;
+        };
+        let (what, json) = (&analyses[k].0, &jsons[k]);
         for c in &cols[4..] {
             // Matrices are `<key>_<i>_<j>` of a nested array.
             let expected = json.get(&c.name).cloned().unwrap_or_else(|| {
