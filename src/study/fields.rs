@@ -361,14 +361,6 @@ impl RecordTile {
         }
     }
 
-    pub fn len(&self) -> usize {
-        self.present.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.present.is_empty()
-    }
-
     /// Adds a row (`None`: no analysis, its numbers are null); true when the tile is full.
     pub fn push(&mut self, a: Option<&Analysis>) -> bool {
         let row = self.present.len();
