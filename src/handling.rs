@@ -189,7 +189,7 @@ pub type ReasonKey = [u64; 8];
 
 impl Reason {
     /// The key of this reason's text; `None` when its value is not written by the fast path
-    /// of [`Fixed3`] (those are formatted every time).
+    /// of `Fixed3` (those are formatted every time).
     pub fn text_key(&self) -> Option<ReasonKey> {
         let (negative, k) = match self.relation {
             Relation::Text => (false, 0),

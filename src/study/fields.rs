@@ -21,11 +21,50 @@ use crate::dynamic_analysis::{MODE_FIELDS, MODES, ModeColumns};
 pub struct Num(NumRepr);
 
 enum NumRepr {
-    /// An `f64` at this byte offset of [`Analysis`].
-    Value(usize),
-    /// An `Option<f64>` at this byte offset of [`Analysis`].
-    Optional(usize),
+    /// A field of [`Analysis`].
+    Stored(StoredNum),
     Computed(Compute),
+}
+
+/// A stored number column: the byte offset of its field in [`Analysis`] and whether the field
+/// is an `Option<f64>` (else an `f64`). Made only by the constructors of [`Num`].
+#[derive(Clone, Copy, Debug)]
+pub struct StoredNum {
+    offset: usize,
+    optional: bool,
+}
+
+impl StoredNum {
+    fn value(offset: usize) -> NumRepr {
+        NumRepr::Stored(StoredNum {
+            offset,
+            optional: false,
+        })
+    }
+
+    /// The field's value in the record whose bytes start at `record`.
+    ///
+    /// # Safety
+    /// `record` points to the bytes of a whole [`Analysis`] — the record itself or a byte copy
+    /// of it — aligned as an `Analysis`.
+    #[inline]
+    unsafe fn read_at(self, record: *const u8) -> Option<f64> {
+        // SAFETY: a `StoredNum` is made only by the constructors of `Num`, each called through
+        // a macro (`stored!`, `element!`, `stored_mode!`) or `ComponentColumns::field` that
+        // takes the offset (`offset_of!`) and the witness from one and the same field path, so
+        // the witness makes the compiler check the field's type; an element of an array adds
+        // its index, checked against the array's length, times the element's size. So the read
+        // is in bounds, aligned and of an initialised value of the type read (the caller
+        // vouches for the record).
+        unsafe {
+            let at = record.add(self.offset);
+            if self.optional {
+                at.cast::<Option<f64>>().read()
+            } else {
+                Some(at.cast::<f64>().read())
+            }
+        }
+    }
 }
 
 /// A computed number column's function.
@@ -52,7 +91,7 @@ impl Num {
     ) -> Num {
         let _ = witness;
         assert!(i < 4 && j < C, "matrix element ({i}, {j}) outside 4 × {C}");
-        Num(NumRepr::Value(
+        Num(StoredNum::value(
             offset + i * std::mem::size_of::<[f64; C]>() + j * std::mem::size_of::<f64>(),
         ))
     }
@@ -75,7 +114,7 @@ impl Num {
     /// The `f64` at `offset` of the record's [`ComponentColumns`], which `witness` reads.
     fn of_part(offset: usize, witness: fn(&ComponentColumns) -> &f64) -> Num {
         let _ = witness;
-        Num(NumRepr::Value(
+        Num(StoredNum::value(
             std::mem::offset_of!(Analysis, parts) + offset,
         ))
     }
@@ -83,18 +122,18 @@ impl Num {
     /// The value of this column in `a`.
     #[inline]
     pub fn read(&self, a: &Analysis) -> Option<f64> {
-        let base = (a as *const Analysis).cast::<u8>();
         match &self.0 {
-            // SAFETY: `Value` and `Optional` are made only by the constructors above, each
-            // called through a macro (`stored!`, `element!`, `stored_mode!`) or
-            // `ComponentColumns::field` that takes the offset (`offset_of!`) and the witness
-            // from one and the same field path, so the witness makes the compiler check the
-            // field's type; an element of an array adds its index, checked against the
-            // array's length, times the element's size. So the read is in bounds, aligned and
-            // of an initialised value of the type read.
-            NumRepr::Value(offset) => Some(unsafe { base.add(*offset).cast::<f64>().read() }),
-            NumRepr::Optional(offset) => unsafe { base.add(*offset).cast::<Option<f64>>().read() },
+            // SAFETY: `a` is a whole record.
+            NumRepr::Stored(field) => unsafe { field.read_at((a as *const Analysis).cast()) },
             NumRepr::Computed(f) => f(a),
+        }
+    }
+
+    /// The stored field this column reads, if it is one (not a computed number).
+    pub fn stored_field(&self) -> Option<StoredNum> {
+        match self.0 {
+            NumRepr::Stored(field) => Some(field),
+            NumRepr::Computed(_) => None,
         }
     }
 }
@@ -106,13 +145,16 @@ trait Stored {
 
 impl Stored for f64 {
     fn at(offset: usize) -> NumRepr {
-        NumRepr::Value(offset)
+        StoredNum::value(offset)
     }
 }
 
 impl Stored for Option<f64> {
     fn at(offset: usize) -> NumRepr {
-        NumRepr::Optional(offset)
+        NumRepr::Stored(StoredNum {
+            offset,
+            optional: true,
+        })
     }
 }
 
@@ -304,31 +346,6 @@ pub fn getter(column: &str) -> Option<Getter> {
         .or_else(|| mode(column))
 }
 
-/// A stored number column: its byte offset in [`Analysis`] and whether it is an `Option<f64>`
-/// there; made only from a [`Num`] (so with the same guarantees as [`Num::read`]).
-#[derive(Clone, Copy, Debug)]
-pub struct StoredNum {
-    offset: usize,
-    optional: bool,
-}
-
-impl Num {
-    /// The stored field this column reads, if it is one (not a computed number).
-    pub fn stored_field(&self) -> Option<StoredNum> {
-        match self.0 {
-            NumRepr::Value(offset) => Some(StoredNum {
-                offset,
-                optional: false,
-            }),
-            NumRepr::Optional(offset) => Some(StoredNum {
-                offset,
-                optional: true,
-            }),
-            NumRepr::Computed(_) => None,
-        }
-    }
-}
-
 // The tile keeps records as 8-byte words; a record needing more alignment would not fit.
 const _: () = assert!(std::mem::align_of::<Analysis>() <= std::mem::align_of::<u64>());
 
@@ -391,30 +408,18 @@ impl RecordTile {
         nulls: &mut arrow_buffer::NullBufferBuilder,
     ) {
         let base = self.words.as_ptr().cast::<u8>();
-        let stride = Self::WORDS * 8;
-        // SAFETY (both reads): a present row holds a whole record's bytes at `row * stride`
-        // (8-aligned, so aligned for `Analysis`, whose alignment is at most 8 — checked
-        // above); `field` comes from a `Num`, whose offset is that of an initialised field of
-        // this type in the record (see `Num::read`). Absent rows are not read.
-        let number =
-            |row: usize| unsafe { base.add(row * stride + field.offset).cast::<f64>().read() };
-        let optional = |row: usize| unsafe {
-            base.add(row * stride + field.offset)
-                .cast::<Option<f64>>()
-                .read()
-        };
+        // SAFETY: a present row holds a whole record's bytes at `row * WORDS` words, 8-aligned,
+        // so aligned for `Analysis` (whose alignment is at most 8, checked above). Absent rows
+        // are not read.
+        let read = |row: usize| unsafe { field.read_at(base.add(row * Self::WORDS * 8)) };
         let rows = self.present.len();
         if self.absent == 0 && !field.optional {
-            values.extend((0..rows).map(number));
+            values.extend((0..rows).map(|row| read(row).unwrap_or(0.0)));
             nulls.append_n_non_nulls(rows);
             return;
         }
         for (row, &present) in self.present.iter().enumerate() {
-            let value = match (present, field.optional) {
-                (false, _) => None,
-                (true, false) => Some(number(row)),
-                (true, true) => optional(row),
-            };
+            let value = if present { read(row) } else { None };
             values.push(value.unwrap_or(0.0));
             nulls.append(value.is_some());
         }

@@ -131,7 +131,7 @@ impl<W: Write + Send> PartWriter<W> {
     /// levels) instead of the properties' level. The file is the same to a reader: a page
     /// names its codec, not the level. At the fast levels zstd stores literals without Huffman
     /// coding, which buys nothing on the noise of the mantissa bytes in byte-stream-split
-    /// pages (measured in `writer_props`'s caller).
+    /// pages (measured at `runner::FLOAT_ZSTD_LEVEL`).
     pub fn with_float_zstd_level(mut self, level: i32) -> Result<Self> {
         self.compressor
             .set_compression_level(level)

@@ -572,10 +572,10 @@ pub fn part_writer<W: std::io::Write + Send>(
     PartWriter::try_new(sink, schema, props)?.with_float_zstd_level(FLOAT_ZSTD_LEVEL)
 }
 
-/// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1,
-/// byte-stream-split for floats with dictionaries off there, row groups of about 4 M values
-/// (at most 65,536 rows),
-/// chunk statistics on.
+/// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1
+/// (the float pages at [`FLOAT_ZSTD_LEVEL`], set by [`part_writer`]), byte-stream-split for
+/// floats with dictionaries off there, `case_id` delta-coded, row groups of about 4 M values
+/// (at most 65,536 rows), chunk statistics on.
 pub fn writer_props(
     cols: &[crate::study::columns::Column],
     kv: Vec<KeyValue>,
