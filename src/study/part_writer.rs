@@ -312,7 +312,12 @@ impl FloatChunk {
 
     /// Stages a slice of non-null values and takes their statistics.
     fn stage(&mut self, values: ScalarBuffer<f64>) {
-        // Eight lanes of `f64::min`/`max` (which pass over NaN) and NaN counts: vectorised.
+        // Eight lanes of minimum, maximum and NaN count: vectorised. A comparison with NaN is
+        // false, so NaN passes over the extremes as with `f64::min`/`max`, which cost a NaN
+        // test and a blend each on SSE2 (one `minpd`/`maxpd` here; their choice between −0 and
+        // +0 differs, which `close` makes no matter).
+        let lower = |lo: f64, v: f64| if v < lo { v } else { lo };
+        let higher = |hi: f64, v: f64| if v > hi { v } else { hi };
         let mut lo = [f64::INFINITY; 8];
         let mut hi = [f64::NEG_INFINITY; 8];
         let mut nans = [0u64; 8];
@@ -322,14 +327,14 @@ impl FloatChunk {
             let block: &[f64; 8] = block.try_into().expect("chunks of 8");
             for i in 0..8 {
                 let v = block[i];
-                lo[i] = lo[i].min(v);
-                hi[i] = hi[i].max(v);
+                lo[i] = lower(lo[i], v);
+                hi[i] = higher(hi[i], v);
                 nans[i] += u64::from(v.is_nan());
             }
         }
         for (i, &v) in rest.iter().enumerate() {
-            lo[i] = lo[i].min(v);
-            hi[i] = hi[i].max(v);
+            lo[i] = lower(lo[i], v);
+            hi[i] = higher(hi[i], v);
             nans[i] += u64::from(v.is_nan());
         }
         self.min = lo.into_iter().fold(self.min, f64::min);
