@@ -207,7 +207,7 @@ pub struct Aero {
 }
 
 /// The inputs a [`Planform`] is made of, and nothing else: the geometry of wing, tail, fin and
-/// fuselage, the aileron stations and the climb angle.
+/// fuselage, the aileron stations, the climb angle and the turn's load factor.
 #[derive(Debug, Clone, PartialEq)]
 struct PlanformInputs {
     scalars: PlanformScalars,
@@ -230,6 +230,7 @@ struct PlanformScalars {
     aileron_inner: f64,
     aileron_outer: f64,
     climb_angle: f64,
+    turn_load_factor: f64,
 }
 
 impl PlanformScalars {
@@ -250,6 +251,7 @@ impl PlanformScalars {
             aileron_inner: w.aileron_inner_station,
             aileron_outer: w.aileron_outer_station,
             climb_angle: ac.flight.climb_angle_deg,
+            turn_load_factor: ac.flight.turn_load_factor,
         }
     }
 }
@@ -278,7 +280,11 @@ pub struct Planform {
     cy_beta_fuselage: f64,
     fuselage_dihedral: f64,
     aileron_span_factor: f64,
+    /// cos γ0 and sin γ0; the bank angle of the steady turn, arccos(1/n) [rad]: the same for
+    /// every case of most studies, each was a library call a case.
     cos_climb: f64,
+    sin_climb: f64,
+    turn_bank: f64,
 }
 
 impl Planform {
@@ -342,6 +348,8 @@ impl Planform {
             ),
             aileron_span_factor: lateral::aileron_span_factor(p.aileron_inner, p.aileron_outer),
             cos_climb: p.climb_angle.cos(),
+            sin_climb: p.climb_angle.sin(),
+            turn_bank: (1.0 / p.turn_load_factor).acos(),
             inputs,
         }
     }
@@ -853,7 +861,9 @@ pub fn analyze_into(
 
     // ---- Lateral.
     let vt = &ac.vertical_tail;
-    let Lateral { geo, est, ld } = lateral_derivatives(ac, pf, &t);
+    // Borrowed: destructured by value, the estimates were copied twice more.
+    let lateral = lateral_derivatives(ac, pf, &t);
+    let (geo, est, ld) = (&lateral.geo, &lateral.est, lateral.ld);
     let k2 = geo.k2;
     let sideslip = lateral::steady_sideslip(&ld, cl);
     let engines = ac.propulsion.engines.round() as u32;
@@ -984,7 +994,7 @@ pub fn analyze_into(
 
     // ---- Chapter 4: trim thrust (Eq. 2.36), linear models, modes, levels.
     let sigma_t = ac.propulsion.thrust_angle_deg;
-    let thrust_trim = (weight * gamma0.sin() + q_bar * s * cd) / (trim.alpha + sigma_t).cos();
+    let thrust_trim = (weight * pf.sin_climb + q_bar * s * cd) / (trim.alpha + sigma_t).cos();
     let throttle_trim = if f_max > 0.0 {
         thrust_trim / f_max
     } else {
@@ -1144,7 +1154,7 @@ pub fn analyze_into(
     out.cg_forward_limit_mac = cg_fwd;
     out.cg_aft_limit_mac = cg_aft;
     out.lateral = ld;
-    out.parts = ComponentColumns::from(&est);
+    out.parts = ComponentColumns::from(est);
     out.spiral_criterion = spiral;
     out.rudder_per_sideslip = zeta_per_beta;
     out.sideslip_zeta_per_beta = sideslip.map(|r| r.zeta);
@@ -1177,7 +1187,7 @@ pub fn analyze_into(
         ac.wing.aileron_ch_xi,
     );
     out.turn_load_factor = n_turn;
-    out.turn_bank_deg = deg((1.0 / n_turn).acos());
+    out.turn_bank_deg = deg(pf.turn_bank);
     out.turn_eta_deg = deg(turn_eta);
     out.turn_xi_deg = turn.map(|t| deg(t[0]));
     out.turn_zeta_deg = turn.map(|t| deg(t[1]));

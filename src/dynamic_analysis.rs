@@ -351,8 +351,13 @@ pub fn dynamics(inp: &DynamicsInputs) -> Option<DynamicsColumns> {
 pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<()> {
     let long = inp.long.model();
     let lat = inp.lat.model();
-    let lm: LongitudinalModes = modes::longitudinal_modes(&long.a)?;
-    let tm: LateralModes = modes::lateral_modes(&lat.a, inp.lat.v0)?;
+    // Borrowed, not moved out of their `Option`s: each move was a `memcpy` of the whole
+    // struct (0.6 % of a case's instructions, cachegrind).
+    let (lm, tm) = (
+        modes::longitudinal_modes(&long.a),
+        modes::lateral_modes(&lat.a, inp.lat.v0),
+    );
+    let (lm, tm): (&LongitudinalModes, &LateralModes) = (lm.as_ref()?, tm.as_ref()?);
     let (cat, class) = (inp.category, inp.class);
     let n_alpha = inp.long.cl_alpha / inp.long.cl;
     let cap = lm.short_period.omega0.map(|w| w * w / n_alpha);
