@@ -221,7 +221,17 @@ pub fn schur_eigenvalues(a: &[[f64; 4]; 4]) -> Option<[C64; 4]> {
 /// All four eigenvalues of a real 4×4 matrix and the method used. `None` only when both
 /// methods fail (non-finite input).
 pub fn eigenvalues(a: &[[f64; 4]; 4]) -> Option<([C64; 4], Method)> {
-    if a.iter().flatten().any(|x| !x.is_finite()) {
+    // The largest |aij| and whether all are finite, in one pass of plain comparisons (false
+    // for NaN): `f64::max` and `is_finite` took a NaN test and a blend per entry, a third of
+    // this function's own instructions (cachegrind). With every entry finite, the maximum is
+    // the one `f64::max` gives.
+    let (mut scale, mut finite) = (0.0_f64, true);
+    for x in a.iter().flatten() {
+        let ax = x.abs();
+        finite &= ax < f64::INFINITY;
+        scale = if ax > scale { ax } else { scale };
+    }
+    if !finite {
         return None;
     }
     let c = char_poly(a);
@@ -235,12 +245,7 @@ pub fn eigenvalues(a: &[[f64; 4]; 4]) -> Option<([C64; 4], Method)> {
     // Vieta check: the roots' sum must be the trace.
     let sum: f64 = roots.iter().map(|z| z.re).sum();
     let trace = -c[0];
-    let scale: f64 = a
-        .iter()
-        .flatten()
-        .map(|x| x.abs())
-        .fold(0.0, f64::max)
-        .max(1e-300);
+    let scale = scale.max(1e-300);
     if ok && (sum - trace).abs() <= 1e-9 * scale {
         Some((roots, Method::Quartic))
     } else {

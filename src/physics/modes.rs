@@ -138,10 +138,15 @@ impl Distances {
     /// `p_abs[i]` = |p[i]|, as [`abs`] takes it.
     fn new(p: &[C64; 4], p_abs: &[f64; 4], a: &[C64; 4], floor: f64) -> Self {
         let a_abs = a.map(abs);
+        // The larger of two moduli by one comparison (`maxsd`); `f64::max` added a NaN test
+        // and a blend to each. The same value: an exact pole's modulus is never NaN (the
+        // eigenvalues are finite), so a NaN approximation (e.g. Nβ = 0 in Eq. 4.57) gives way to
+        // it as with `f64::max`, and `floor` > 0.
+        let larger = |x: f64, y: f64| if x > y { x } else { y };
         let mut d = [[0.0; 4]; 4];
         for ((row, &pi), &pi_abs) in d.iter_mut().zip(p).zip(p_abs) {
             for ((dik, &ak), &ak_abs) in row.iter_mut().zip(a).zip(&a_abs) {
-                *dik = abs(pi - ak) / ak_abs.max(pi_abs).max(floor);
+                *dik = abs(pi - ak) / larger(larger(ak_abs, pi_abs), floor);
             }
         }
         Distances(d)
@@ -157,14 +162,16 @@ impl Distances {
     }
 }
 
-/// For each pole, the index of its conjugate partner (itself when real).
+/// For each pole, the index of its conjugate partner (itself when real). The distances are
+/// compared squared: the same order without a square root each.
 fn partners(p: &[C64; 4]) -> [usize; 4] {
     let mut out = [0, 1, 2, 3];
     for i in 0..4 {
         if p[i].im != 0.0 {
             let mut best = (f64::INFINITY, i);
-            for j in (0..4).filter(|&j| j != i) {
-                let d = abs(p[j] - p[i].conj());
+            let target = p[i].conj();
+            for j in [[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]][i] {
+                let d = (p[j] - target).norm_sqr();
                 if d < best.0 {
                     best = (d, j);
                 }
