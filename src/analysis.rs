@@ -259,7 +259,8 @@ impl PlanformScalars {
 /// The part of an aircraft's analysis that depends on its geometry alone, not on the flight
 /// condition or the CG: the lifting surfaces as the sweep and Mach corrections see them, with
 /// their slopes at M = 0; the quarter-chord sweep's trigonometry; the fuselage and aileron
-/// terms of the lateral estimates. A study's cases usually share it (its usual axes — CG,
+/// terms of the lateral estimates; and, besides the geometry, the trigonometry of the climb
+/// angle and of the turn's load factor. A study's cases usually share it (its usual axes — CG,
 /// tail size, dihedral, speed, altitude — leave it alone), so the runner keeps one per worker
 /// and [`Planform::update`]s it: taking it costs 0.26 µs, a ninth of a case's analysis
 /// (benches `planform` and `analyze_on_planform`).

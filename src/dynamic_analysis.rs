@@ -352,7 +352,7 @@ pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<
     let long = inp.long.model();
     let lat = inp.lat.model();
     // Borrowed, not moved out of their `Option`s: each move was a `memcpy` of the whole
-    // struct (0.6 % of a case's instructions, cachegrind).
+    // struct (1.3 % of a case's instructions, cachegrind).
     let (lm, tm) = (
         modes::longitudinal_modes(&long.a),
         modes::lateral_modes(&lat.a, inp.lat.v0),

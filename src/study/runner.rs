@@ -574,8 +574,8 @@ pub fn part_writer<W: std::io::Write + Send>(
 
 /// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1
 /// (the float pages at [`FLOAT_ZSTD_LEVEL`], set by [`part_writer`]), byte-stream-split for
-/// floats with dictionaries off there, `case_id` and the levels delta-coded, row groups of about 4 M values
-/// (at most 65,536 rows), chunk statistics on.
+/// floats and delta coding for `case_id` and the levels, dictionaries off for those, row groups
+/// of about 4 M values (at most 65,536 rows), chunk statistics on.
 pub fn writer_props(
     cols: &[crate::study::columns::Column],
     kv: Vec<KeyValue>,
@@ -600,21 +600,18 @@ pub fn writer_props(
         .set_column_encoding(case_id.clone(), Encoding::DELTA_BINARY_PACKED)
         .set_column_dictionary_enabled(case_id, false);
     for c in cols {
-        // The levels (1–4) repeat from row to row: delta-coded their miniblocks are a few bits
-        // wide, without the dictionary encoder's hash of every value (ninth session: 0.6 % of
-        // a default-columns run's instructions, files 0.05 % larger).
-        if c.data_type == arrow_schema::DataType::UInt8 {
-            let p = ColumnPath::from(c.name.as_str());
-            b = b
-                .set_column_encoding(p.clone(), Encoding::DELTA_BINARY_PACKED)
-                .set_column_dictionary_enabled(p, false);
-        }
-        if c.data_type == arrow_schema::DataType::Float64 {
-            let p = ColumnPath::from(c.name.as_str());
-            b = b
-                .set_column_encoding(p.clone(), Encoding::BYTE_STREAM_SPLIT)
-                .set_column_dictionary_enabled(p, false);
-        }
+        let encoding = match c.data_type {
+            // The levels (1–4) repeat from row to row: delta-coded their miniblocks are a few
+            // bits wide, without the dictionary encoder's hash of every value (ninth session:
+            // 0.6 % of a default-columns run's instructions, files 0.05 % larger).
+            arrow_schema::DataType::UInt8 => Encoding::DELTA_BINARY_PACKED,
+            arrow_schema::DataType::Float64 => Encoding::BYTE_STREAM_SPLIT,
+            _ => continue,
+        };
+        let p = ColumnPath::from(c.name.as_str());
+        b = b
+            .set_column_encoding(p.clone(), encoding)
+            .set_column_dictionary_enabled(p, false);
     }
     b.build()
 }
