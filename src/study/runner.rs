@@ -667,21 +667,22 @@ pub fn run(
     )?;
 
     let cols = columns(study).map_err(Error::Domain)?;
-    let meta: HashMap<String, String> = [
+    let pairs = [
         ("stabsweep.study", study.name.clone()),
         ("stabsweep.study_hash", hash.clone()),
         ("stabsweep.version", env!("CARGO_PKG_VERSION").to_string()),
         ("stabsweep.schema_version", SCHEMA_VERSION.to_string()),
         ("stabsweep.lateral_convention", "half_span".to_string()),
         ("stabsweep.aircraft", base.name.clone()),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect();
-    let kv: Vec<KeyValue> = meta
+    ];
+    // The footer's key-value list in this fixed order (it was taken from the map, whose
+    // order changes from run to run): the same study gives byte-identical part files.
+    let kv: Vec<KeyValue> = pairs
         .iter()
-        .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+        .map(|(k, v)| KeyValue::new(k.to_string(), v.clone()))
         .collect();
+    let meta: HashMap<String, String> =
+        pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
     let schema = arrow_schema(&cols, meta);
     let props = writer_props(&cols, kv, study.chunk_size as usize);
 

@@ -179,6 +179,21 @@ fn threads_and_shards_give_the_same_rows() {
     assert_eq!(a.len(), 16 * 16 * 9);
     assert_eq!(a, read_rows(&two.join("results")));
     assert_eq!(a, read_rows(&sharded.join("results")));
+    // Byte for byte, footers included: each chunk's part file is the same in all three runs.
+    let files = parquet_files(&one.join("results"));
+    assert!(!files.is_empty());
+    for f in files {
+        let rel = f.strip_prefix(&one).unwrap();
+        let bytes = std::fs::read(&f).unwrap();
+        for other in [&two, &sharded] {
+            assert!(
+                bytes == std::fs::read(other.join(rel)).unwrap(),
+                "{} differs in {}",
+                rel.display(),
+                other.display()
+            );
+        }
+    }
 }
 
 /// Starts a run, waits until it has finished two chunks, then stops it with `signal`.
