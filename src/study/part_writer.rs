@@ -374,9 +374,12 @@ impl FloatChunk {
         if self.page_rows == 0 {
             return Ok(());
         }
-        body.clear();
+        // The definition levels first, into the front of `body`; its old bytes beyond are
+        // written over by the streams, so it is zeroed only where it grows (`resize` from an
+        // empty vector set every page's half megabyte to zero first: 1.8 % of a run).
+        let mut levels = Vec::new();
         if self.nullable {
-            body.extend_from_slice(&[0; 4]);
+            levels.extend_from_slice(&[0; 4]);
             for &(len, defined) in &self.runs {
                 // RLE run of the hybrid encoding, bit width 1: ULEB128(len << 1), one byte.
                 let mut header = (len as u64) << 1;
@@ -384,18 +387,24 @@ impl FloatChunk {
                     let byte = (header & 0x7f) as u8;
                     header >>= 7;
                     if header == 0 {
-                        body.push(byte);
+                        levels.push(byte);
                         break;
                     }
-                    body.push(byte | 0x80);
+                    levels.push(byte | 0x80);
                 }
-                body.push(u8::from(defined));
+                levels.push(u8::from(defined));
             }
-            let len = (body.len() - 4) as u32;
-            body[..4].copy_from_slice(&len.to_le_bytes());
+            let len = (levels.len() - 4) as u32;
+            levels[..4].copy_from_slice(&len.to_le_bytes());
         }
-        let (n, start) = (self.staged_values, body.len());
-        body.resize(start + 8 * n, 0);
+        let (n, start) = (self.staged_values, levels.len());
+        let need = start + 8 * n;
+        if body.len() < need {
+            body.resize(need, 0);
+        } else {
+            body.truncate(need);
+        }
+        body[..start].copy_from_slice(&levels);
         let mut at = 0;
         for values in &self.staged {
             split_streams(values, &mut body[start..], n, at);
