@@ -179,21 +179,55 @@ fn polish(c: &[f64; 4], roots: &mut [C64; 4]) {
 /// against 10⁻³⁰⁰·10⁻³⁰⁰ would underflow, so a vanishing p' is caught by the step that is not
 /// finite instead (the root is left as it is, as before).
 fn newton(c: &[f64; 4], z: &mut C64) {
+    if z.im == 0.0 {
+        if newton_real(c, &mut z.re) {
+            z.im = 0.0;
+        }
+        return;
+    }
     for _ in 0..2 {
         let (p, dp) = eval(c, *z);
         let step = p / dp;
         if !step.re.is_finite() || !step.im.is_finite() {
             break;
         }
-        let mut next = *z - step;
-        if z.im == 0.0 {
-            next.im = 0.0;
-        }
-        *z = next;
+        *z -= step;
         if step.norm_sqr() <= 1e-16 * z.norm_sqr() {
             break;
         }
     }
+}
+
+/// p(x) and p'(x) at a real x: the real parts of [`eval`] there, bit for bit (the imaginary
+/// parts are zero and the products with them add nothing).
+fn eval_real(c: &[f64; 4], x: f64) -> (f64, f64) {
+    let (mut p, mut dp) = (1.0, 0.0);
+    for &ck in c {
+        dp = dp * x + p;
+        p = p * x + ck;
+    }
+    (p, dp)
+}
+
+/// [`newton`] on a real root in real arithmetic, the same steps bit for bit: the step is
+/// (p·p')/(p'·p'), as the complex quotient forms it, not p/p'. A real root is two of the
+/// five roots iterated per case pair of matrices; in complex arithmetic each step took four
+/// times the multiplications. True when a step was taken.
+fn newton_real(c: &[f64; 4], x: &mut f64) -> bool {
+    let mut stepped = false;
+    for _ in 0..2 {
+        let (p, dp) = eval_real(c, *x);
+        let step = (p * dp) / (dp * dp);
+        if !step.is_finite() {
+            break;
+        }
+        *x -= step;
+        stepped = true;
+        if step * step <= 1e-16 * (*x * *x) {
+            break;
+        }
+    }
+    stepped
 }
 
 /// |z| without the overflow-safe (and slow) hypot: eigenvalues of state matrices are moderate.
@@ -201,13 +235,19 @@ fn abs(z: C64) -> f64 {
     (z.re * z.re + z.im * z.im).sqrt()
 }
 
-/// Relative residual |p(λ)| / Σ|ck||λ|^k of a root.
+/// Relative residual |p(λ)| / Σ|ck||λ|^k of a root; of a real root in real arithmetic, with
+/// the same values as the complex one (|x| as √(x·x), as [`abs`] takes it).
 fn residual(c: &[f64; 4], z: C64) -> f64 {
-    let (p, _) = eval(c, z);
-    let n = abs(z);
+    let (p_abs, n) = if z.im == 0.0 {
+        let (p, _) = eval_real(c, z.re);
+        ((p * p).sqrt(), (z.re * z.re).sqrt())
+    } else {
+        let (p, _) = eval(c, z);
+        (abs(p), abs(z))
+    };
     let scale =
         n.powi(4) + c[0].abs() * n.powi(3) + c[1].abs() * n * n + c[2].abs() * n + c[3].abs();
-    abs(p) / scale.max(1e-300)
+    p_abs / scale.max(1e-300)
 }
 
 /// Eigenvalues by the Schur decomposition (robust path).
