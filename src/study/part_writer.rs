@@ -32,10 +32,44 @@ use parquet::column::writer::ColumnCloseResult;
 use parquet::errors::{ParquetError, Result};
 use parquet::file::metadata::{ColumnChunkMetaData, PageEncodingStats, ParquetMetaData};
 use parquet::file::properties::WriterProperties;
+use parquet::file::reader::{ChunkReader, Length};
 use parquet::file::statistics::{Statistics, ValueStatistics};
 use parquet::file::writer::{SerializedFileWriter, SerializedPageWriter, TrackedWrite};
 use parquet::schema::types::{ColumnDescPtr, ColumnPath};
 use std::io::{BufWriter, Write};
+
+/// A float column chunk's bytes for `append_column`, read through `io::Cursor`. The crate
+/// copies a chunk with `io::copy` through an uninitialised 8 KiB buffer: the cursor's
+/// `read_buf` copies into it as it is, where the reader of `Bytes` (`read` alone) had it
+/// zeroed first for every chunk (1 % of an all-columns run's instructions).
+struct ChunkBytes(Bytes);
+
+impl Length for ChunkBytes {
+    fn len(&self) -> u64 {
+        self.0.len() as u64
+    }
+}
+
+impl ChunkReader for ChunkBytes {
+    type T = std::io::Cursor<Bytes>;
+
+    fn get_read(&self, start: u64) -> Result<Self::T> {
+        let mut cursor = std::io::Cursor::new(self.0.clone());
+        cursor.set_position(start);
+        Ok(cursor)
+    }
+
+    fn get_bytes(&self, start: u64, length: usize) -> Result<Bytes> {
+        let start = usize::try_from(start).map_err(|e| ParquetError::External(Box::new(e)))?;
+        match start.checked_add(length) {
+            Some(end) if end <= self.0.len() => Ok(self.0.slice(start..end)),
+            _ => Err(ParquetError::EOF(format!(
+                "bytes {start}..+{length} beyond a chunk of {}",
+                self.0.len()
+            ))),
+        }
+    }
+}
 
 /// Bytes buffered in front of the sink.
 const SINK_BUFFER: usize = 1 << 20;
@@ -221,7 +255,7 @@ impl<W: Write + Send> PartWriter<W> {
                 Slot::Float(mut f) => {
                     f.flush_page(&mut self.compressor, &mut self.body)?;
                     let (bytes, close) = f.close()?;
-                    rg.append_column(&bytes, close)?;
+                    rg.append_column(&ChunkBytes(bytes), close)?;
                 }
             }
         }
