@@ -281,10 +281,9 @@ pub struct Planform {
     cy_beta_fuselage: f64,
     fuselage_dihedral: f64,
     aileron_span_factor: f64,
-    /// cos γ0 and sin γ0; the bank angle of the steady turn, arccos(1/n) [rad]: the same for
-    /// every case of most studies, each was a library call a case.
-    cos_climb: f64,
-    sin_climb: f64,
+    /// γ0 with its sine and cosine; the bank angle of the steady turn, arccos(1/n) [rad]: the
+    /// same for every case of most studies, each was a library call a case.
+    climb: crate::physics::dynamics::Climb,
     turn_bank: f64,
 }
 
@@ -348,8 +347,7 @@ impl Planform {
                 p.wing_z0_over_r,
             ),
             aileron_span_factor: lateral::aileron_span_factor(p.aileron_inner, p.aileron_outer),
-            cos_climb: p.climb_angle.cos(),
-            sin_climb: p.climb_angle.sin(),
+            climb: crate::physics::dynamics::Climb::new(p.climb_angle),
             turn_bank: (1.0 / p.turn_load_factor).acos(),
             inputs,
         }
@@ -607,7 +605,7 @@ fn trimmed(
     let lon = longitudinal_model(ac, &aero);
     // CL of the trimmed flight, Eq. (4.1): 2 m g cos γ0/(ρ V² S).
     let weight = ac.mass.mass * G0;
-    let cl = longitudinal::cl_level(weight * pf.cos_climb, rho, v, s);
+    let cl = longitudinal::cl_level(weight * pf.climb.cos, rho, v, s);
     let mu = longitudinal::mu(ac.mass.mass, rho, s, l_mu);
     let est_cl_alpha = lon.cl_alpha();
     let d = TrimDerivatives {
@@ -732,11 +730,10 @@ pub fn lateral_at(ac: &Aircraft, cond: Condition) -> Result<LateralPoint, Failur
 pub fn lateral_on(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<LateralPoint, Failure> {
     let t = trimmed(ac, pf, cond, false)?;
     let ld = lateral_derivatives(ac, pf, &t).ld;
-    let gamma0 = ac.flight.climb_angle_deg;
     Ok(LateralPoint {
         derivatives: ld,
         spiral_criterion: lateral::spiral_criterion(&ld),
-        inputs: crate::dynamic_analysis::lateral_inputs(ac, t.rho, t.v, t.trim.alpha, gamma0, ld),
+        inputs: crate::dynamic_analysis::lateral_inputs(ac, t.rho, t.v, t.trim.alpha, pf.climb, ld),
     })
 }
 
@@ -995,7 +992,7 @@ pub fn analyze_into(
 
     // ---- Chapter 4: trim thrust (Eq. 2.36), linear models, modes, levels.
     let sigma_t = ac.propulsion.thrust_angle_deg;
-    let thrust_trim = (weight * pf.sin_climb + q_bar * s * cd) / (trim.alpha + sigma_t).cos();
+    let thrust_trim = (weight * pf.climb.sin + q_bar * s * cd) / (trim.alpha + sigma_t).cos();
     let throttle_trim = if f_max > 0.0 {
         thrust_trim / f_max
     } else {
@@ -1039,7 +1036,7 @@ pub fn analyze_into(
         rho,
         v,
         alpha_tr: trim.alpha,
-        gamma0,
+        climb: pf.climb,
         cl,
         cd,
         thrust: thrust_trim,

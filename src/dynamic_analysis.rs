@@ -219,9 +219,9 @@ pub struct DynamicsInputs {
 pub struct Basis {
     pub rho: f64,
     pub v: f64,
-    /// αTr from the zero-lift line, γ0 [rad].
+    /// αTr from the zero-lift line [rad]; the climb angle γ0.
     pub alpha_tr: f64,
-    pub gamma0: f64,
+    pub climb: crate::physics::dynamics::Climb,
     pub cl: f64,
     pub cd: f64,
     /// Trim thrust and maximum thrust at this condition [N].
@@ -250,7 +250,7 @@ impl Basis {
             rho: a.density,
             v: a.speed,
             alpha_tr: a.alpha_trim_deg.to_radians(),
-            gamma0: a.climb_angle_deg.to_radians(),
+            climb: crate::physics::dynamics::Climb::new(a.climb_angle_deg.to_radians()),
             cl: a.cl_trim,
             cd: a.cd_trim,
             thrust: a.thrust_trim,
@@ -282,7 +282,7 @@ pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
             iy: ac.mass.iyy,
             s: ac.wing.area,
             l_mu: ac.wing.mac,
-            gamma0: b.gamma0,
+            climb: b.climb,
             alpha_tr: b.alpha_tr,
             thrust_angle: ac.propulsion.thrust_angle_deg,
             r_t: ac.propulsion.z_thrust,
@@ -307,7 +307,7 @@ pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
             cd_v: b.cd_v,
             cm_v: b.cm_v,
         },
-        lat: lateral_inputs(ac, b.rho, b.v, b.alpha_tr, b.gamma0, b.lat),
+        lat: lateral_inputs(ac, b.rho, b.v, b.alpha_tr, b.climb, b.lat),
         category: ac.category,
         class: ac.class,
     }
@@ -320,7 +320,7 @@ pub fn lateral_inputs(
     rho: f64,
     v: f64,
     alpha_tr: f64,
-    gamma0: f64,
+    climb: crate::physics::dynamics::Climb,
     d: crate::physics::lateral::LateralDerivatives,
 ) -> LateralInputs {
     LateralInputs {
@@ -332,8 +332,8 @@ pub fn lateral_inputs(
         inertia: lateral_inertia(ac, alpha_tr),
         // Θ0 = γ0 + αTr (Eq. 4.2): Φ is the bank of the frame aligned with the zero-lift
         // line; the inertia and body-axis derivatives are rotated by αTr + ι separately.
-        theta0: gamma0 + alpha_tr,
-        gamma0,
+        theta0: climb.gamma0 + alpha_tr,
+        climb,
         d,
     }
 }

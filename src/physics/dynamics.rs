@@ -22,6 +22,25 @@ pub struct LinearModel {
     pub inputs: [&'static str; 2],
 }
 
+/// The climb angle γ0 [rad] with its sine and cosine, taken once: the models of every case of
+/// a study at one climb angle use them (two library calls a case when each model took them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Climb {
+    pub gamma0: f64,
+    pub sin: f64,
+    pub cos: f64,
+}
+
+impl Climb {
+    pub fn new(gamma0: f64) -> Climb {
+        Climb {
+            gamma0,
+            sin: gamma0.sin(),
+            cos: gamma0.cos(),
+        }
+    }
+}
+
 /// The trimmed flight condition and longitudinal derivatives (lecture normalisation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LongitudinalInputs {
@@ -33,7 +52,7 @@ pub struct LongitudinalInputs {
     pub s: f64,
     pub l_mu: f64,
     /// Climb angle γ0, trim angle of attack αTr (from the zero-lift line), thrust angle σ [rad].
-    pub gamma0: f64,
+    pub climb: Climb,
     pub alpha_tr: f64,
     pub thrust_angle: f64,
     /// Thrust lever arm rT [m] (+ thrust line below the CG: nose-up moment).
@@ -124,18 +143,18 @@ impl LongitudinalInputs {
     /// State-space model — Eq. (4.12); the α̇ terms are eliminated from the α̇ and q̇ rows.
     pub fn model(&self) -> LinearModel {
         let d = self.dimensional();
-        let (v, g0) = (self.v0, self.gamma0);
+        let (v, g0) = (self.v0, self.climb);
         let (ca, sa) = (
             (self.alpha_tr + self.thrust_angle).cos(),
             (self.alpha_tr + self.thrust_angle).sin(),
         );
         let mut a = [
-            [d.x_v + d.f_tv * ca, d.x_alpha, 0.0, -G0 * g0.cos()],
+            [d.x_v + d.f_tv * ca, d.x_alpha, 0.0, -G0 * g0.cos],
             [
                 d.z_v - d.f_tv / v * sa,
                 d.z_alpha,
                 1.0 + d.z_q,
-                -G0 / v * g0.sin(),
+                -G0 / v * g0.sin,
             ],
             [d.m_v + d.m_fv, d.m_alpha, d.m_q, 0.0],
             [0.0, 0.0, 1.0, 0.0],
@@ -200,7 +219,7 @@ pub struct LateralInputs {
     pub half_span: f64,
     pub inertia: LateralInertia,
     pub theta0: f64,
-    pub gamma0: f64,
+    pub climb: Climb,
     pub d: crate::physics::lateral::LateralDerivatives,
 }
 
@@ -268,13 +287,13 @@ impl LateralInputs {
     /// State-space model — Eq. (4.50).
     pub fn model(&self) -> LinearModel {
         let d = self.dimensional();
-        let (ct, g0) = (self.theta0.cos(), self.gamma0);
+        let (ct, g0) = (self.theta0.cos(), self.climb);
         LinearModel {
             a: [
                 [d.y_beta, d.y_p, d.y_r - 1.0, G0 / self.v0 * ct],
                 [d.l_beta, d.l_p, d.l_r, 0.0],
                 [d.n_beta, d.n_p, d.n_r, 0.0],
-                [0.0, g0.cos() / ct, g0.sin() / ct, 0.0],
+                [0.0, g0.cos / ct, g0.sin / ct, 0.0],
             ],
             b: [
                 [d.y_xi, d.y_zeta],
@@ -342,7 +361,7 @@ pub(crate) mod tests {
             iy: 1.07e7,
             s: 260.0,
             l_mu: 6.44,
-            gamma0: 0.0,
+            climb: Climb::new(0.0),
             alpha_tr: 0.09,
             thrust_angle: 0.0,
             r_t: 1.5,
@@ -372,7 +391,7 @@ pub(crate) mod tests {
     fn limit_simplified_form_4_18() {
         let inp = LongitudinalInputs {
             alpha_tr: 0.0,
-            gamma0: 0.0,
+            climb: Climb::new(0.0),
             thrust_angle: 0.0,
             r_t: 0.0,
             cl_q: 0.0,
@@ -482,7 +501,7 @@ pub(crate) mod tests {
                 ixz: 0.0,
             },
             theta0: 0.05,
-            gamma0: 0.0,
+            climb: Climb::new(0.0),
             d,
         };
         let m = inp.model();

@@ -210,9 +210,9 @@ fn eval_real(c: &[f64; 4], x: f64) -> (f64, f64) {
 }
 
 /// [`newton`] on a real root in real arithmetic, the same steps bit for bit: the step is
-/// (p·p')/(p'·p'), as the complex quotient forms it, not p/p'. A real root is two of the
-/// five roots iterated per case pair of matrices; in complex arithmetic each step took four
-/// times the multiplications. True when a step was taken.
+/// (p·p')/(p'·p'), as the complex quotient forms it, not p/p'. Roll and spiral are two of the
+/// five roots polished per case (a conjugate pair is polished once); in complex arithmetic
+/// each of their steps took four times the multiplications. True when a step was taken.
 fn newton_real(c: &[f64; 4], x: &mut f64) -> bool {
     let mut stepped = false;
     for _ in 0..2 {
