@@ -574,7 +574,7 @@ pub fn part_writer<W: std::io::Write + Send>(
 
 /// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1
 /// (the float pages at [`FLOAT_ZSTD_LEVEL`], set by [`part_writer`]), byte-stream-split for
-/// floats, delta coding for `case_id` and the levels, plain texts, no dictionaries, row groups
+/// floats and delta coding for `case_id` and the levels, dictionaries off for those, row groups
 /// of about 4 M values (at most 65,536 rows), chunk statistics on.
 pub fn writer_props(
     cols: &[crate::study::columns::Column],
@@ -606,10 +606,6 @@ pub fn writer_props(
             // 0.6 % of a default-columns run's instructions, files 0.05 % larger).
             arrow_schema::DataType::UInt8 => Encoding::DELTA_BINARY_PACKED,
             arrow_schema::DataType::Float64 => Encoding::BYTE_STREAM_SPLIT,
-            // Texts plain, zstd taking their repeats: the dictionary encoder hashed and
-            // compared every value (tenth session, 30,000 cases: −1.2 % of an all-columns
-            // run's instructions, −0.2 % default; files 0.1 % and 0.01 % smaller).
-            arrow_schema::DataType::Utf8 => Encoding::PLAIN,
             _ => continue,
         };
         let p = ColumnPath::from(c.name.as_str());
