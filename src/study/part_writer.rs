@@ -94,8 +94,9 @@ pub struct PartWriter<W: Write + Send> {
     group: Option<Group>,
     groups_written: usize,
     compressor: zstd::bulk::Compressor<'static>,
-    /// Scratch of the page being encoded, kept from page to page.
+    /// Scratch of the page being encoded and of its definition levels, kept from page to page.
     body: Vec<u8>,
+    levels: Vec<u8>,
 }
 
 /// The row group being written.
@@ -158,6 +159,7 @@ impl<W: Write + Send> PartWriter<W> {
             groups_written: 0,
             compressor,
             body: Vec::new(),
+            levels: Vec::new(),
         })
     }
 
@@ -215,7 +217,7 @@ impl<W: Write + Send> PartWriter<W> {
                 if let Slot::Float(f) = slot
                     && (f.staged_values >= self.page_values || f.page_rows >= MAX_PAGE_ROWS)
                 {
-                    f.flush_page(&mut self.compressor, &mut self.body)?;
+                    f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?;
                 }
             }
             if group.rows >= self.max_group_rows {
@@ -253,7 +255,7 @@ impl<W: Write + Send> PartWriter<W> {
             match slot {
                 Slot::Arrow(w) => (*w).close()?.append_to_row_group(&mut rg)?,
                 Slot::Float(mut f) => {
-                    f.flush_page(&mut self.compressor, &mut self.body)?;
+                    f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?;
                     let (bytes, close) = f.close()?;
                     rg.append_column(&ChunkBytes(bytes), close)?;
                 }
@@ -404,14 +406,19 @@ impl FloatChunk {
 
     /// Encodes the staged values as one data page (version 1): RLE definition levels, the
     /// values' byte streams, zstd.
-    fn flush_page(&mut self, zstd: &mut zstd::bulk::Compressor, body: &mut Vec<u8>) -> Result<()> {
+    fn flush_page(
+        &mut self,
+        zstd: &mut zstd::bulk::Compressor,
+        body: &mut Vec<u8>,
+        levels: &mut Vec<u8>,
+    ) -> Result<()> {
         if self.page_rows == 0 {
             return Ok(());
         }
         // The definition levels first, into the front of `body`; its old bytes beyond are
         // written over by the streams, so it is zeroed only where it grows (`resize` from an
         // empty vector set every page's half megabyte to zero first: 1.8 % of a run).
-        let mut levels = Vec::new();
+        levels.clear();
         if self.nullable {
             levels.extend_from_slice(&[0; 4]);
             for &(len, defined) in &self.runs {
@@ -438,7 +445,7 @@ impl FloatChunk {
         } else {
             body.truncate(need);
         }
-        body[..start].copy_from_slice(&levels);
+        body[..start].copy_from_slice(levels);
         let mut at = 0;
         for values in &self.staged {
             split_streams(values, &mut body[start..], n, at);
@@ -800,7 +807,8 @@ mod tests {
             let mut f = FloatChunk::new(descr.clone(), 1);
             f.push(&Float64Array::from(values));
             let mut zstd = zstd::bulk::Compressor::new(1).unwrap();
-            f.flush_page(&mut zstd, &mut Vec::new()).unwrap();
+            f.flush_page(&mut zstd, &mut Vec::new(), &mut Vec::new())
+                .unwrap();
             match f.close().unwrap().1.metadata.statistics().unwrap() {
                 Statistics::Double(s) => s.clone(),
                 other => panic!("{other:?}"),
