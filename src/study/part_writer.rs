@@ -415,9 +415,10 @@ impl FloatChunk {
         if self.page_rows == 0 {
             return Ok(());
         }
-        // The definition levels first, into the front of `body`; its old bytes beyond are
-        // written over by the streams, so it is zeroed only where it grows (`resize` from an
-        // empty vector set every page's half megabyte to zero first: 1.8 % of a run).
+        // The definition levels are encoded into `levels` and copied to the front of `body`,
+        // whose length is kept from page to page: the streams write over its old bytes, so it
+        // is zeroed only where it grows (cleared and resized, it had every page's half
+        // megabyte set to zero first: 1.6 % of a default-columns run's instructions).
         levels.clear();
         if self.nullable {
             levels.extend_from_slice(&[0; 4]);
