@@ -601,10 +601,12 @@ pub fn writer_props(
         .set_column_dictionary_enabled(case_id, false);
     for c in cols {
         let encoding = match c.data_type {
-            // The levels (1–4) repeat from row to row: delta-coded their miniblocks are a few
-            // bits wide, without the dictionary encoder's hash of every value (ninth session:
-            // 0.6 % of a default-columns run's instructions, files 0.05 % larger).
-            arrow_schema::DataType::UInt8 => Encoding::DELTA_BINARY_PACKED,
+            // The levels (1–4) repeat from row to row: written plain (four bytes each), zstd
+            // takes their runs down to what delta coding gave (files 0.03 % larger), without
+            // the dictionary encoder's hash of every value (ninth session: 0.6 % of a
+            // default-columns run's instructions) or the delta encoder's miniblocks (eleventh
+            // session: 1.2 % of a default-columns run, 0.6 % with all columns).
+            arrow_schema::DataType::UInt8 => Encoding::PLAIN,
             arrow_schema::DataType::Float64 => Encoding::BYTE_STREAM_SPLIT,
             _ => continue,
         };
