@@ -178,6 +178,17 @@ pub fn evaluate_with(
 ) -> std::result::Result<(), Failure> {
     study.indices(case_id, idx);
     study.apply_case(work, idx, None).map_err(Failure::Failed)?;
+    analyze_case(work, planform, warnings, out)
+}
+
+/// Analyses the case `work` holds, at its speed and altitude, on its planform (taken again if
+/// the case changed it).
+fn analyze_case(
+    work: &Aircraft,
+    planform: &mut crate::analysis::Planform,
+    warnings: bool,
+    out: &mut Analysis,
+) -> std::result::Result<(), Failure> {
     let cond = Condition {
         speed: work.flight.speed,
         altitude: work.flight.altitude,
@@ -187,11 +198,16 @@ pub fn evaluate_with(
 }
 
 /// What one worker keeps from case to case: the working copy of the aircraft, its planform,
-/// the axis indices of the current case and the result record the analysis writes into.
+/// the axis indices of the current case (and of the one before) and the result record the
+/// analysis writes into.
 struct CaseWorker {
     work: Aircraft,
     planform: crate::analysis::Planform,
     idx: Vec<usize>,
+    prev: Vec<usize>,
+    /// The case whose inputs `work` holds, all set (`None` before the first and after a
+    /// setter failed).
+    held: Option<u64>,
     record: Analysis,
 }
 
@@ -202,26 +218,35 @@ impl CaseWorker {
             planform: crate::analysis::Planform::of(&work),
             work,
             idx: vec![0; study.axes.len()],
+            prev: vec![0; study.axes.len()],
+            held: None,
             record: Analysis::default(),
         }
     }
 
-    /// Evaluates case `case` ([`evaluate_with`]); on success `self.record` holds its results.
+    /// Evaluates case `case` as [`evaluate_with`] does; on success `self.record` holds its
+    /// results. The case after the one held has its indices counted on and only the inputs
+    /// that changed set ([`Study::advance`], [`Study::apply_changed`]): the same inputs.
     fn evaluate(
         &mut self,
         study: &Study,
         case: u64,
         warnings: bool,
     ) -> std::result::Result<(), Failure> {
-        evaluate_with(
-            study,
-            &mut self.work,
-            &mut self.planform,
-            case,
-            &mut self.idx,
-            warnings,
-            &mut self.record,
-        )
+        let applied = match self.held.take() {
+            Some(held) if held + 1 == case => {
+                self.prev.copy_from_slice(&self.idx);
+                study.advance(&mut self.idx);
+                study.apply_changed(&mut self.work, &self.idx, &self.prev)
+            }
+            _ => {
+                study.indices(case, &mut self.idx);
+                study.apply_case(&mut self.work, &self.idx, None)
+            }
+        };
+        applied.map_err(Failure::Failed)?;
+        self.held = Some(case);
+        analyze_case(&self.work, &mut self.planform, warnings, &mut self.record)
     }
 
     /// The axis values of the current case.

@@ -635,6 +635,51 @@ impl Study {
         }
     }
 
+    /// Moves `idx` from the value indices of case `k` to those of case `k + 1` (the last axis
+    /// fastest, as [`Study::indices`] counts): a chunk's cases follow one another, and the
+    /// divisions of `indices` were 0.5 % of a case. Past the last case it wraps to case 0.
+    pub fn advance(&self, idx: &mut [usize]) {
+        for d in self.dims.iter().rev() {
+            let next = idx[d[0]] + 1;
+            let k = if next == self.axes[d[0]].values.len() {
+                0
+            } else {
+                next
+            };
+            for &a in d {
+                idx[a] = k;
+            }
+            if k != 0 {
+                return;
+            }
+        }
+    }
+
+    /// As [`Study::apply_case`] (without `replace`) on an aircraft that holds the case with
+    /// value indices `prev` already: the plain inputs are set where their index changed, the
+    /// derived tail ratios all (they read the plain inputs). The same aircraft results, as no
+    /// two axes set one path and a plain input's setter reads nothing else; most cases of a
+    /// grid change one axis or two (the setters' key lookups were 1.2 % of a case).
+    pub fn apply_changed(
+        &self,
+        ac: &mut crate::aircraft::Aircraft,
+        idx: &[usize],
+        prev: &[usize],
+    ) -> std::result::Result<(), String> {
+        for pass_derived in [false, true] {
+            for ((a, &k), &before) in self.axes.iter().zip(idx).zip(prev) {
+                let derived = a.setter.is_derived();
+                if derived != pass_derived || (!derived && k == before) {
+                    continue;
+                }
+                if !ac.apply(&a.setter, &a.values[k]) {
+                    return Err(format!("cannot set `{}`", a.path));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Sets every axis of the case with value indices `idx` on `ac` — the plain inputs first,
     /// then the derived tail ratios (which read them). `replace` gives one axis a value off the
     /// grid (root finding along a line).
@@ -722,6 +767,39 @@ values = [1]
         s.indices(5, &mut idx);
         assert_eq!(idx, vec![1, 2, 2]);
         assert!(s.fixed.contains(&"flight.altitude=1000.0".to_string()));
+    }
+
+    /// Case after case, `advance` gives the indices of `indices` and `apply_changed` the
+    /// aircraft of `apply_case` on a fresh copy: with a zip group, a derived ratio that reads a
+    /// swept plain input (the tail arm) and a plain axis.
+    #[test]
+    fn advance_and_apply_changed_match_a_fresh_case() {
+        let text = OK
+            .replace(
+                "[[axis]]\npath = \"flight.altitude_placeholder\"\nvalues = [1]\n",
+                "[[axis]]\npath = \"wing.dihedral_deg\"\nvalues = [0, 5, 10]\nzip = \"env\"\n\
+                 [[axis]]\npath = \"horizontal_tail.volume_ratio\"\nvalues = [0.8, 1.1]\n\
+                 [[axis]]\npath = \"horizontal_tail.arm\"\nvalues = [20.0, 24.0]\n",
+            )
+            .replace("[fixed.wing]\ndihedral_deg = 4.0\n", "");
+        let s = Study::parse(&text, "t.toml").unwrap();
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/aircraft/a300.toml");
+        let text_ac = std::fs::read_to_string(file).unwrap();
+        let base = crate::aircraft::load_aircraft(&text_ac, file, &s.fixed).unwrap();
+        let n = s.axes.len();
+        let (mut idx, mut fresh, mut prev) = (vec![0; n], vec![0; n], vec![0; n]);
+        let mut work = base.clone();
+        s.apply_case(&mut work, &idx, None).unwrap();
+        for case in 1..s.case_count() + 1 {
+            prev.copy_from_slice(&idx);
+            s.advance(&mut idx);
+            s.indices(case % s.case_count(), &mut fresh);
+            assert_eq!(idx, fresh, "case {case}");
+            s.apply_changed(&mut work, &idx, &prev).unwrap();
+            let mut expected = base.clone();
+            s.apply_case(&mut expected, &fresh, None).unwrap();
+            assert_eq!(work, expected, "case {case}");
+        }
     }
 
     #[test]
