@@ -164,7 +164,29 @@ impl Distances {
 
 /// For each pole, the index of its conjugate partner (itself when real). The distances are
 /// compared squared: the same order without a square root each.
-fn partners(p: &[C64; 4]) -> [usize; 4] {
+///
+/// The quartic's roots come as the pairs (0, 1) and (2, 3) of its quadratic factors, each two
+/// reals or an exact conjugate pair: then the nearest conjugate of a complex root, at distance
+/// zero, is its pair's other root (the search below finds the same unless the two pairs are
+/// equal, which it is left to), and the search is skipped (1 % of a case).
+fn partners(p: &[C64; 4], method: eigen::Method) -> [usize; 4] {
+    let pair = |k: usize| -> Option<[usize; 2]> {
+        let (a, b) = (p[k], p[k + 1]);
+        if a.im == 0.0 && b.im == 0.0 {
+            Some([k, k + 1])
+        } else if a.im != 0.0 && b == a.conj() {
+            Some([k + 1, k])
+        } else {
+            None
+        }
+    };
+    if method == eigen::Method::Quartic
+        && let (Some([a, b]), Some([c, d])) = (pair(0), pair(2))
+        && p[0] != p[2]
+        && p[0] != p[3]
+    {
+        return [a, b, c, d];
+    }
     let mut out = [0, 1, 2, 3];
     for i in 0..4 {
         if p[i].im != 0.0 {
@@ -254,7 +276,7 @@ pub fn longitudinal_modes(a: &Mat4) -> Option<LongitudinalModes> {
     let p_abs = p.map(abs);
     let floor = 1e-3 * p_abs.iter().copied().fold(0.0, f64::max).max(1e-9);
     let distances = Distances::new(&p, &p_abs, &[sp_a[0], sp_a[1], ph_a[0], ph_a[1]], floor);
-    let partner = partners(&p);
+    let partner = partners(&p, method);
     let splits = [([0, 1], [2, 3]), ([0, 2], [1, 3]), ([0, 3], [1, 2])];
     let mut options = Options::new();
     for (g1, g2) in splits {
@@ -440,7 +462,7 @@ fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
     let p_abs = p.map(abs);
     let floor = 1e-3 * p_abs.iter().copied().fold(0.0, f64::max).max(1e-9);
     let distances = Distances::new(&p, &p_abs, &[dr_a[0], dr_a[1], roll_a, spiral_a], floor);
-    let partner = partners(&p);
+    let partner = partners(&p, method);
     let mut options = Options::new();
     let splits = [
         ([0, 1], [2, 3]),
@@ -550,6 +572,29 @@ mod tests {
             (two.omega0.unwrap() - 2.0).abs() < 1e-12
                 && (two.damping.unwrap() - 1.25).abs() < 1e-12
         );
+    }
+
+    /// The quartic's pair structure gives the partners the search gives: for two complex
+    /// pairs, one real and one complex, two real pairs, and equal pairs (left to the search).
+    #[test]
+    fn partners_from_the_quartic_pairs_match_the_search() {
+        let c = |re: f64, im: f64| C64::new(re, im);
+        let (a, b) = (c(-0.8, 1.9), c(-0.004, 0.07));
+        let sets = [
+            [a, a.conj(), b, b.conj()],
+            [b, b.conj(), a, a.conj()],
+            [c(-2.1, 0.0), c(-0.01, 0.0), a, a.conj()],
+            [a, a.conj(), c(-2.1, 0.0), c(0.02, 0.0)],
+            [c(-2.1, 0.0), c(-0.01, 0.0), c(-0.5, 0.0), c(0.02, 0.0)],
+            [a, a.conj(), a, a.conj()],
+            [a, a.conj(), a.conj(), a],
+        ];
+        for p in sets {
+            let searched = partners(&p, eigen::Method::Schur);
+            assert_eq!(partners(&p, eigen::Method::Quartic), searched, "{p:?}");
+        }
+        assert_eq!(partners(&sets[0], eigen::Method::Quartic), [1, 0, 3, 2]);
+        assert_eq!(partners(&sets[2], eigen::Method::Quartic), [0, 1, 3, 2]);
     }
 
     /// A coupled roll-spiral oscillation (lateral phugoid): weak roll damping, strong dihedral
