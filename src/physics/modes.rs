@@ -210,37 +210,55 @@ fn admissible(partner: &[usize; 4], group: [usize; 2]) -> bool {
     (0..4).all(|i| group.contains(&i) == group.contains(&partner[i]))
 }
 
-/// Candidate assignments (at most 12) without allocation: cost, first group, second group.
+/// The candidate assignments (at most 12), as they come: the cheapest (the first of equal
+/// costs; a NaN cost counts as infinite) and each first group's cheapest cost, for the
+/// runner-up. Kept as they come, the twelve were initialised, stored and scanned twice a
+/// matrix (0.6 % of a case); the costs compared are the same.
 struct Options {
-    items: [(f64, [usize; 2], [usize; 2]); 12],
+    best: Option<(f64, [usize; 2], [usize; 2])>,
+    /// First groups in the order they came, with their cheapest cost (at most six: the
+    /// assignments of one first group differ in their second).
+    groups: [([usize; 2], f64); 6],
     len: usize,
 }
 
 impl Options {
     fn new() -> Self {
         Options {
-            items: [(f64::INFINITY, [0; 2], [0; 2]); 12],
+            best: None,
+            groups: [([0; 2], f64::INFINITY); 6],
             len: 0,
         }
     }
     fn push(&mut self, cost: f64, a: [usize; 2], b: [usize; 2]) {
-        if self.len < self.items.len() {
-            self.items[self.len] = (if cost.is_nan() { f64::INFINITY } else { cost }, a, b);
-            self.len += 1;
+        use std::cmp::Ordering::Less;
+        let cost = if cost.is_nan() { f64::INFINITY } else { cost };
+        if self.best.is_none_or(|(c, _, _)| cost.total_cmp(&c) == Less) {
+            self.best = Some((cost, a, b));
+        }
+        let (len, capacity) = (self.len, self.groups.len());
+        match self.groups[..len].iter_mut().find(|g| g.0 == a) {
+            Some(g) => {
+                if cost.total_cmp(&g.1) == Less {
+                    g.1 = cost;
+                }
+            }
+            None if len < capacity => {
+                self.groups[len] = (a, cost);
+                self.len += 1;
+            }
+            None => {}
         }
     }
     fn best(&self) -> Option<(f64, [usize; 2], [usize; 2])> {
-        self.items[..self.len]
-            .iter()
-            .copied()
-            .min_by(|x, y| x.0.total_cmp(&y.0))
+        self.best
     }
     /// Cheapest cost among assignments whose first group differs from `first`.
     fn runner_up(&self, first: [usize; 2]) -> Option<f64> {
-        self.items[..self.len]
+        self.groups[..self.len]
             .iter()
-            .filter(|o| o.1 != first)
-            .map(|o| o.0)
+            .filter(|g| g.0 != first)
+            .map(|g| g.1)
             .min_by(f64::total_cmp)
     }
 }
@@ -572,6 +590,47 @@ mod tests {
             (two.omega0.unwrap() - 2.0).abs() < 1e-12
                 && (two.damping.unwrap() - 1.25).abs() < 1e-12
         );
+    }
+
+    /// `Options` keeps what a full list of the assignments gives: the first of the cheapest
+    /// (NaN as infinite) and the cheapest of another first group, with ties and NaNs.
+    #[test]
+    fn options_match_a_full_list() {
+        let groups = [[0, 1], [2, 3], [0, 2], [1, 3], [0, 3], [1, 2]];
+        let costs = [
+            0.3,
+            f64::NAN,
+            0.3,
+            0.1,
+            0.7,
+            0.1,
+            0.1,
+            2.0,
+            f64::INFINITY,
+            0.05,
+            0.3,
+            0.05,
+        ];
+        for shift in 0..costs.len() {
+            let mut o = Options::new();
+            let mut list = Vec::new();
+            for i in 0..12 {
+                let c = costs[(i + shift) % costs.len()];
+                let (a, b) = (groups[i / 2], [i, i]);
+                o.push(c, a, b);
+                list.push((if c.is_nan() { f64::INFINITY } else { c }, a, b));
+            }
+            let best = list.iter().copied().min_by(|x, y| x.0.total_cmp(&y.0));
+            assert_eq!(o.best(), best, "shift {shift}");
+            let first = best.unwrap().1;
+            let runner = list
+                .iter()
+                .filter(|x| x.1 != first)
+                .map(|x| x.0)
+                .min_by(f64::total_cmp);
+            assert_eq!(o.runner_up(first), runner, "shift {shift}");
+        }
+        assert_eq!(Options::new().best(), None);
     }
 
     /// The quartic's pair structure gives the partners the search gives: for two complex
