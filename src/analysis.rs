@@ -890,25 +890,36 @@ pub fn analyze_into(
     let deg = |x: f64| x.to_degrees();
     let given_derivatives = given_names(given);
 
-    // ---- Warnings: results outside the usual range.
+    // ---- Warnings: results outside the usual range. Their numbers are written by
+    // `handling::Fixed`, as `{:.N}` writes them, without `core::fmt`'s exact float formatting.
+    use crate::handling::Fixed;
+    let (f0, f1, f2, f3, f4) = (Fixed::<0>, Fixed::<1>, Fixed::<2>, Fixed::<3>, Fixed::<4>);
     if mach > polar.drag_divergence_mach(cl) {
         warnings.add(|w| {
             write!(
                 w,
-                "Mach {mach:.3} beyond drag divergence (MDD {:.3}): wave drag {:.4}",
-                polar.drag_divergence_mach(cl),
-                polar.wave_drag(cl, mach)
+                "Mach {} beyond drag divergence (MDD {}): wave drag {}",
+                f3(mach),
+                f3(polar.drag_divergence_mach(cl)),
+                f4(polar.wave_drag(cl, mach))
             )
         });
     }
     if static_margin < 0.0 {
-        warnings.add(|w| write!(w, "negative static margin {static_margin:.3}: statically unstable (CG behind the neutral point)"));
+        warnings.add(|w| {
+            write!(
+                w,
+                "negative static margin {}: statically unstable (CG behind the neutral point)",
+                f3(static_margin)
+            )
+        });
     } else if static_margin < ac.requirements.min_static_margin {
         warnings.add(|w| {
             write!(
                 w,
-                "static margin {static_margin:.3} below the required minimum {:.3}",
-                ac.requirements.min_static_margin
+                "static margin {} below the required minimum {}",
+                f3(static_margin),
+                f3(ac.requirements.min_static_margin)
             )
         });
     }
@@ -916,7 +927,8 @@ pub fn analyze_into(
         warnings.add(|w| {
             write!(
                 w,
-                "negative stick-free static margin {static_margin_free:.3}"
+                "negative stick-free static margin {}",
+                f3(static_margin_free)
             )
         });
     }
@@ -927,10 +939,10 @@ pub fn analyze_into(
         warnings.add(|w| {
             write!(
                 w,
-                "trim elevator {:.1}° outside the limits {:.0}°…{:.0}°: no trim with the elevator",
-                deg(trim.eta),
-                deg(ht.elevator_min_deg),
-                deg(ht.elevator_max_deg)
+                "trim elevator {}° outside the limits {}°…{}°: no trim with the elevator",
+                f1(deg(trim.eta)),
+                f0(deg(ht.elevator_min_deg)),
+                f0(deg(ht.elevator_max_deg))
             )
         });
     }
@@ -938,8 +950,9 @@ pub fn analyze_into(
         warnings.add(|w| {
             write!(
                 w,
-                "trim CL {cl:.2} exceeds (CLWF)max with flaps {:.2}: below stall speed",
-                ac.high_lift.cl_max_wf
+                "trim CL {} exceeds (CLWF)max with flaps {}: below stall speed",
+                f2(cl),
+                f2(ac.high_lift.cl_max_wf)
             )
         });
     }
@@ -949,20 +962,30 @@ pub fn analyze_into(
         });
     }
     if cg_fwd > cg_aft {
-        warnings.add(|w| write!(w, "tail too small for any CG range: forward limit {cg_fwd:.3} behind aft limit {cg_aft:.3}"));
+        warnings.add(|w| {
+            write!(
+                w,
+                "tail too small for any CG range: forward limit {} behind aft limit {}",
+                f3(cg_fwd),
+                f3(cg_aft)
+            )
+        });
     } else if x_cg < cg_fwd || x_cg > cg_aft {
         warnings.add(|w| {
             write!(
                 w,
-                "CG {x_cg:.3} outside the admissible range {cg_fwd:.3}…{cg_aft:.3} of this tail"
+                "CG {} outside the admissible range {}…{} of this tail",
+                f3(x_cg),
+                f3(cg_fwd),
+                f3(cg_aft)
             )
         });
     }
     if ld.cn_beta <= 0.0 {
-        warnings.add(|w| write!(w, "Cnβ = {:.4} ≤ 0: directionally unstable", ld.cn_beta));
+        warnings.add(|w| write!(w, "Cnβ = {} ≤ 0: directionally unstable", f4(ld.cn_beta)));
     }
     if ld.croll_beta >= 0.0 {
-        warnings.add(|w| write!(w, "Clβ = {:.4} ≥ 0: no dihedral effect", ld.croll_beta));
+        warnings.add(|w| write!(w, "Clβ = {} ≥ 0: no dihedral effect", f4(ld.croll_beta)));
     }
     if spiral < 0.0 {
         warnings.add(|w| w.write_str("spiral unstable: Clβ Cnr − Cnβ Clr < 0 (Eq. 4.58)"));
@@ -972,7 +995,8 @@ pub fn analyze_into(
             warnings.add(|w| {
                 write!(
                     w,
-                    "speed above the aileron-reversal speed {vc:.1} m/s: ailerons reversed"
+                    "speed above the aileron-reversal speed {} m/s: ailerons reversed",
+                    f1(vc)
                 )
             });
         }
@@ -982,9 +1006,9 @@ pub fn analyze_into(
             warnings.add(|w| {
                 write!(
                     w,
-                    "engine out: rudder {:.1}° beyond its limit {:.0}° at this speed",
-                    deg(zeta),
-                    deg(vt.rudder_limit_deg)
+                    "engine out: rudder {}° beyond its limit {}° at this speed",
+                    f1(deg(zeta)),
+                    f0(deg(vt.rudder_limit_deg))
                 )
             });
         }
@@ -1000,12 +1024,12 @@ pub fn analyze_into(
     };
     if thrust_trim < 0.0 {
         warnings.add(|w| write!(w,
-            "trim needs negative thrust ({:.0} N): no steady descent at this climb angle without drag devices",
-            thrust_trim
+            "trim needs negative thrust ({} N): no steady descent at this climb angle without drag devices",
+            f0(thrust_trim)
         ));
     }
     if throttle_trim > 1.0 {
-        warnings.add(|w| write!(w, "trim needs {:.0} % of the available thrust: no steady flight at this speed and climb angle", 100.0 * throttle_trim));
+        warnings.add(|w| write!(w, "trim needs {} % of the available thrust: no steady flight at this speed and climb angle", f0(100.0 * throttle_trim)));
     }
     let cm_alpha_dot = given.cm_alpha_dot.unwrap_or_else(|| lon.cm_alpha_dot(x_cg));
     let cl_alpha_dot = given.cl_alpha_dot.unwrap_or_else(|| lon.cl_alpha_dot(x_cg));
@@ -1067,8 +1091,8 @@ pub fn analyze_into(
             warnings.add(|w| {
                 write!(
                     w,
-                    "{name} unstable (time to double {:.1} s)",
-                    mc.exact.time_to_double.unwrap_or(f64::NAN)
+                    "{name} unstable (time to double {} s)",
+                    f1(mc.exact.time_to_double.unwrap_or(f64::NAN))
                 )
             });
         }

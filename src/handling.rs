@@ -62,12 +62,12 @@ pub struct Reason {
 
 impl std::fmt::Display for Reason {
     /// `"{q} = {v:.3} within {lo}–{hi} (source)"` and the like, byte for byte as `format!`
-    /// writes it, with the numbers by [`Fixed3`] and [`Short`] (a table with every column has
+    /// writes it, with the numbers by [`Fixed`] and [`Short`] (a table with every column has
     /// five reasons a case; `core::fmt`'s float formatting was 4 % of such a run).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         use std::fmt::Write;
         let q = self.quantity;
-        let v = Fixed3(self.value);
+        let v = Fixed::<3>(self.value);
         f.write_str(q)?;
         match self.relation {
             Relation::Within(lo, hi) | Relation::Outside(lo, hi) => {
@@ -92,20 +92,26 @@ impl std::fmt::Display for Reason {
     }
 }
 
-/// The digits of `|k|` with three of them after a decimal point (`k` = 1234 → `1.234`).
-fn write_thousandths(f: &mut std::fmt::Formatter<'_>, negative: bool, k: u64) -> std::fmt::Result {
-    let mut buf = [0u8; 24];
+/// The digits of `|k|` with `places` of them after a decimal point (`k` = 1234, three places
+/// → `1.234`; no point for none).
+fn write_fixed(
+    f: &mut std::fmt::Formatter<'_>,
+    negative: bool,
+    k: u64,
+    places: usize,
+) -> std::fmt::Result {
+    let mut buf = [0u8; 32];
     let mut i = buf.len();
     let mut n = k;
     for pos in 0.. {
-        if pos == 3 {
+        if pos == places && places > 0 {
             i -= 1;
             buf[i] = b'.';
         }
         i -= 1;
         buf[i] = b'0' + (n % 10) as u8;
         n /= 10;
-        if n == 0 && pos >= 3 {
+        if n == 0 && pos >= places {
             break;
         }
     }
@@ -117,19 +123,24 @@ fn write_thousandths(f: &mut std::fmt::Formatter<'_>, negative: bool, k: u64) ->
     f.write_str(std::str::from_utf8(&buf[i..]).map_err(|_| std::fmt::Error)?)
 }
 
-/// `{:.3}` of a float, as `format!` writes it (the exact binary value rounded half to even).
-/// Fast path: below 10⁹ the product x·1000 is off the exact value by less than 10⁻⁷, so
-/// rounding it gives the same thousandths unless it lies within 10⁻⁶ of a half; those and
-/// everything else go to `core::fmt`.
+/// `{:.N}` of a float (N ≤ 6), as `format!` writes it (the exact binary value rounded half to
+/// even). Fast path: below 10⁹ the product x·10ᴺ is off the exact value by less than 10⁻⁷,
+/// so rounding it gives the same digits unless it lies within 10⁻⁶ of a half; those and
+/// everything else go to `core::fmt`. The level reasons write their values so, and the
+/// warnings their numbers (`core::fmt`'s exact float formatting was 3 % of a run with every
+/// column, eleventh session).
 #[derive(Clone, Copy)]
-struct Fixed3(f64);
+pub struct Fixed<const N: usize>(pub f64);
 
-impl Fixed3 {
-    /// The sign and the thousandths that the fast path writes; `None` where `core::fmt` does.
-    fn thousandths(self) -> Option<(bool, u64)> {
+impl<const N: usize> Fixed<N> {
+    const SCALE: f64 = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6][N];
+
+    /// The sign and the value in units of 10⁻ᴺ that the fast path writes; `None` where
+    /// `core::fmt` does.
+    fn scaled(self) -> Option<(bool, u64)> {
         let x = self.0;
-        if x.is_finite() && x.abs() < 1e6 {
-            let scaled = (x * 1000.0).abs();
+        if x.is_finite() && x.abs() < 1e9 / Self::SCALE {
+            let scaled = (x * Self::SCALE).abs();
             let frac = scaled - scaled.floor();
             if (frac - 0.5).abs() > 1e-6 {
                 return Some((x.is_sign_negative(), scaled.round() as u64));
@@ -139,11 +150,18 @@ impl Fixed3 {
     }
 }
 
-impl std::fmt::Display for Fixed3 {
+impl Fixed<3> {
+    /// The sign and the thousandths that the fast path writes; `None` where `core::fmt` does.
+    fn thousandths(self) -> Option<(bool, u64)> {
+        self.scaled()
+    }
+}
+
+impl<const N: usize> std::fmt::Display for Fixed<N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.thousandths() {
-            Some((negative, k)) => write_thousandths(f, negative, k),
-            None => write!(f, "{:.3}", self.0),
+        match self.scaled() {
+            Some((negative, k)) => write_fixed(f, negative, k, N),
+            None => write!(f, "{:.*}", N, self.0),
         }
     }
 }
@@ -189,11 +207,11 @@ pub type ReasonKey = [u64; 8];
 
 impl Reason {
     /// The key of this reason's text; `None` when its value is not written by the fast path
-    /// of `Fixed3` (those are formatted every time).
+    /// of [`Fixed`] (those are formatted every time).
     pub fn text_key(&self) -> Option<ReasonKey> {
         let (negative, k) = match self.relation {
             Relation::Text => (false, 0),
-            _ => Fixed3(self.value).thousandths()?,
+            _ => Fixed::<3>(self.value).thousandths()?,
         };
         let (tag, lo, hi) = match self.relation {
             Relation::Within(lo, hi) => (1, lo, hi),
@@ -649,6 +667,18 @@ mod tests {
         0.0,
         -0.0,
         0.0005,
+        0.5,
+        1.5,
+        2.5,
+        0.05,
+        0.25,
+        0.125,
+        0.00005,
+        0.00015,
+        99_999.999_95,
+        1e5,
+        1e8,
+        999_999_999.5,
         0.0015,
         0.0025,
         -0.0005,
@@ -679,7 +709,11 @@ mod tests {
     #[test]
     fn number_formats_match_core_fmt_at_the_edges() {
         for &x in EDGES {
-            assert_eq!(Fixed3(x).to_string(), format!("{x:.3}"), "{x:e}");
+            assert_eq!(Fixed::<3>(x).to_string(), format!("{x:.3}"), "{x:e}");
+            assert_eq!(Fixed::<0>(x).to_string(), format!("{x:.0}"), "{x:e}");
+            assert_eq!(Fixed::<1>(x).to_string(), format!("{x:.1}"), "{x:e}");
+            assert_eq!(Fixed::<2>(x).to_string(), format!("{x:.2}"), "{x:e}");
+            assert_eq!(Fixed::<4>(x).to_string(), format!("{x:.4}"), "{x:e}");
             assert_eq!(Short(x).to_string(), format!("{x}"), "{x:e}");
         }
     }
@@ -692,10 +726,18 @@ mod tests {
                 -10.0..10.0f64,
                 (-2_000_000i64..2_000_000).prop_map(|k| k as f64 / 1000.0),
                 (-20_000i64..20_000).prop_map(|k| (k as f64 + 0.5) / 1000.0),
+                (-20_000i64..20_000).prop_map(|k| k as f64 + 0.5),
+                (-20_000i64..20_000).prop_map(|k| (k as f64 + 0.5) / 10.0),
+                (-20_000i64..20_000).prop_map(|k| (k as f64 + 0.5) / 100.0),
+                (-20_000i64..20_000).prop_map(|k| (k as f64 + 0.5) / 10_000.0),
                 any::<f64>(),
             ]
         ) {
-            prop_assert_eq!(Fixed3(x).to_string(), format!("{x:.3}"));
+            prop_assert_eq!(Fixed::<3>(x).to_string(), format!("{x:.3}"));
+            prop_assert_eq!(Fixed::<0>(x).to_string(), format!("{x:.0}"));
+            prop_assert_eq!(Fixed::<1>(x).to_string(), format!("{x:.1}"));
+            prop_assert_eq!(Fixed::<2>(x).to_string(), format!("{x:.2}"));
+            prop_assert_eq!(Fixed::<4>(x).to_string(), format!("{x:.4}"));
             prop_assert_eq!(Short(x).to_string(), format!("{x}"));
         }
     }
