@@ -890,44 +890,49 @@ pub fn analyze_into(
     let deg = |x: f64| x.to_degrees();
     let given_derivatives = given_names(given);
 
-    // ---- Warnings: results outside the usual range. Their numbers are written by
-    // `handling::Fixed`, as `{:.N}` writes them, without `core::fmt`'s exact float formatting.
-    use crate::handling::Fixed;
+    // ---- Warnings: results outside the usual range. Their texts are put together by
+    // `handling::cat!` and their numbers written by `handling::Fixed`, as `write!` with
+    // `{:.N}` writes them, without `core::fmt` (3 % of a run with every column).
+    use crate::handling::{Fixed, cat};
     let (f0, f1, f2, f3, f4) = (Fixed::<0>, Fixed::<1>, Fixed::<2>, Fixed::<3>, Fixed::<4>);
     if mach > polar.drag_divergence_mach(cl) {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "Mach {} beyond drag divergence (MDD {}): wave drag {}",
+                "Mach ",
                 f3(mach),
+                " beyond drag divergence (MDD ",
                 f3(polar.drag_divergence_mach(cl)),
+                "): wave drag ",
                 f4(polar.wave_drag(cl, mach))
             )
         });
     }
     if static_margin < 0.0 {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "negative static margin {}: statically unstable (CG behind the neutral point)",
-                f3(static_margin)
+                "negative static margin ",
+                f3(static_margin),
+                ": statically unstable (CG behind the neutral point)"
             )
         });
     } else if static_margin < ac.requirements.min_static_margin {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "static margin {} below the required minimum {}",
+                "static margin ",
                 f3(static_margin),
+                " below the required minimum ",
                 f3(ac.requirements.min_static_margin)
             )
         });
     }
     if static_margin_free < 0.0 {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "negative stick-free static margin {}",
+                "negative stick-free static margin ",
                 f3(static_margin_free)
             )
         });
@@ -937,22 +942,27 @@ pub fn analyze_into(
     }
     if trim.eta < ht.elevator_min_deg || trim.eta > ht.elevator_max_deg {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "trim elevator {}° outside the limits {}°…{}°: no trim with the elevator",
+                "trim elevator ",
                 f1(deg(trim.eta)),
+                "° outside the limits ",
                 f0(deg(ht.elevator_min_deg)),
-                f0(deg(ht.elevator_max_deg))
+                "°…",
+                f0(deg(ht.elevator_max_deg)),
+                "°: no trim with the elevator"
             )
         });
     }
     if cl > ac.high_lift.cl_max_wf {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "trim CL {} exceeds (CLWF)max with flaps {}: below stall speed",
+                "trim CL ",
                 f2(cl),
-                f2(ac.high_lift.cl_max_wf)
+                " exceeds (CLWF)max with flaps ",
+                f2(ac.high_lift.cl_max_wf),
+                ": below stall speed"
             )
         });
     }
@@ -963,29 +973,33 @@ pub fn analyze_into(
     }
     if cg_fwd > cg_aft {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "tail too small for any CG range: forward limit {} behind aft limit {}",
+                "tail too small for any CG range: forward limit ",
                 f3(cg_fwd),
+                " behind aft limit ",
                 f3(cg_aft)
             )
         });
     } else if x_cg < cg_fwd || x_cg > cg_aft {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "CG {} outside the admissible range {}…{} of this tail",
+                "CG ",
                 f3(x_cg),
+                " outside the admissible range ",
                 f3(cg_fwd),
-                f3(cg_aft)
+                "…",
+                f3(cg_aft),
+                " of this tail"
             )
         });
     }
     if ld.cn_beta <= 0.0 {
-        warnings.add(|w| write!(w, "Cnβ = {} ≤ 0: directionally unstable", f4(ld.cn_beta)));
+        warnings.add(|w| cat!(w, "Cnβ = ", f4(ld.cn_beta), " ≤ 0: directionally unstable"));
     }
     if ld.croll_beta >= 0.0 {
-        warnings.add(|w| write!(w, "Clβ = {} ≥ 0: no dihedral effect", f4(ld.croll_beta)));
+        warnings.add(|w| cat!(w, "Clβ = ", f4(ld.croll_beta), " ≥ 0: no dihedral effect"));
     }
     if spiral < 0.0 {
         warnings.add(|w| w.write_str("spiral unstable: Clβ Cnr − Cnβ Clr < 0 (Eq. 4.58)"));
@@ -993,10 +1007,11 @@ pub fn analyze_into(
     if let Some(vc) = v_rev {
         if v >= vc {
             warnings.add(|w| {
-                write!(
+                cat!(
                     w,
-                    "speed above the aileron-reversal speed {} m/s: ailerons reversed",
-                    f1(vc)
+                    "speed above the aileron-reversal speed ",
+                    f1(vc),
+                    " m/s: ailerons reversed"
                 )
             });
         }
@@ -1004,11 +1019,13 @@ pub fn analyze_into(
     if let Some([_, zeta, _]) = engine_out.and_then(|e| e.wings_level) {
         if zeta.abs() > vt.rudder_limit_deg {
             warnings.add(|w| {
-                write!(
+                cat!(
                     w,
-                    "engine out: rudder {}° beyond its limit {}° at this speed",
+                    "engine out: rudder ",
                     f1(deg(zeta)),
-                    f0(deg(vt.rudder_limit_deg))
+                    "° beyond its limit ",
+                    f0(deg(vt.rudder_limit_deg)),
+                    "° at this speed"
                 )
             });
         }
@@ -1023,13 +1040,24 @@ pub fn analyze_into(
         f64::INFINITY
     };
     if thrust_trim < 0.0 {
-        warnings.add(|w| write!(w,
-            "trim needs negative thrust ({} N): no steady descent at this climb angle without drag devices",
-            f0(thrust_trim)
-        ));
+        warnings.add(|w| {
+            cat!(
+                w,
+                "trim needs negative thrust (",
+                f0(thrust_trim),
+                " N): no steady descent at this climb angle without drag devices"
+            )
+        });
     }
     if throttle_trim > 1.0 {
-        warnings.add(|w| write!(w, "trim needs {} % of the available thrust: no steady flight at this speed and climb angle", f0(100.0 * throttle_trim)));
+        warnings.add(|w| {
+            cat!(
+                w,
+                "trim needs ",
+                f0(100.0 * throttle_trim),
+                " % of the available thrust: no steady flight at this speed and climb angle"
+            )
+        });
     }
     let cm_alpha_dot = given.cm_alpha_dot.unwrap_or_else(|| lon.cm_alpha_dot(x_cg));
     let cl_alpha_dot = given.cl_alpha_dot.unwrap_or_else(|| lon.cl_alpha_dot(x_cg));
@@ -1089,23 +1117,26 @@ pub fn analyze_into(
     {
         if mc.exact.time_to_double.is_some() {
             warnings.add(|w| {
-                write!(
+                cat!(
                     w,
-                    "{name} unstable (time to double {} s)",
-                    f1(mc.exact.time_to_double.unwrap_or(f64::NAN))
+                    *name,
+                    " unstable (time to double ",
+                    f1(mc.exact.time_to_double.unwrap_or(f64::NAN)),
+                    " s)"
                 )
             });
         }
         if mc.exact.ambiguous {
-            warnings.add(|w| write!(w, "{name}: mode identity ambiguous"));
+            warnings.add(|w| cat!(w, *name, ": mode identity ambiguous"));
         }
     }
     if dynamics.level_overall > 1 {
         warnings.add(|w| {
-            write!(
+            cat!(
                 w,
-                "handling qualities Level {} overall (see the levels section)",
-                dynamics.level_overall
+                "handling qualities Level ",
+                dynamics.level_overall,
+                " overall (see the levels section)"
             )
         });
     }

@@ -60,46 +60,74 @@ pub struct Reason {
     pub source: &'static str,
 }
 
-impl std::fmt::Display for Reason {
-    /// `"{q} = {v:.3} within {lo}–{hi} (source)"` and the like, byte for byte as `format!`
-    /// writes it, with the numbers by [`Fixed`] and [`Short`] (a table with every column has
-    /// five reasons a case; `core::fmt`'s float formatting was 4 % of such a run).
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        use std::fmt::Write;
-        let q = self.quantity;
-        let v = Fixed::<3>(self.value);
-        f.write_str(q)?;
-        match self.relation {
-            Relation::Within(lo, hi) | Relation::Outside(lo, hi) => {
-                let word = match self.relation {
-                    Relation::Within(..) => " within ",
-                    _ => " outside ",
-                };
-                write!(f, " = {v}{word}{}–{}", Short(lo), Short(hi))?;
-            }
-            Relation::AtLeast(x) => write!(f, " = {v} ≥ {}", Short(x))?,
-            Relation::Below(x) => write!(f, " = {v} < {}", Short(x))?,
-            Relation::AtMost(x) => write!(f, " = {v} ≤ {}", Short(x))?,
-            Relation::Above(x) => write!(f, " = {v} > {}", Short(x))?,
-            Relation::Text => {}
-        }
-        if !self.source.is_empty() {
-            f.write_str(" (")?;
-            f.write_str(self.source)?;
-            f.write_char(')')?;
-        }
-        Ok(())
+/// Text written straight into a `String`, piece by piece, without `core::fmt`'s machinery
+/// (its argument parsing and dynamic calls, with the reasons' and warnings' numbers, were
+/// 3.7 % of a run with every column, eleventh session).
+pub trait Piece {
+    fn put(&self, out: &mut String);
+}
+
+impl Piece for &str {
+    fn put(&self, out: &mut String) {
+        out.push_str(self);
     }
 }
 
-/// The digits of `|k|` with `places` of them after a decimal point (`k` = 1234, three places
-/// → `1.234`; no point for none).
-fn write_fixed(
-    f: &mut std::fmt::Formatter<'_>,
-    negative: bool,
-    k: u64,
-    places: usize,
-) -> std::fmt::Result {
+impl Piece for u8 {
+    fn put(&self, out: &mut String) {
+        push_fixed(out, false, u64::from(*self), 0);
+    }
+}
+
+/// Appends its pieces ([`Piece`]: string slices, [`Fixed`], [`Short`], small integers) to a
+/// `String`, as `write!` with `{}` for each would; evaluates to `Ok(())`, as `write!` into a
+/// `String` does.
+macro_rules! cat {
+    ($out:expr $(, $piece:expr)* $(,)?) => {{
+        let out: &mut String = $out;
+        $( $crate::handling::Piece::put(&$piece, out); )*
+        Ok::<(), std::fmt::Error>(())
+    }};
+}
+pub(crate) use cat;
+
+impl Reason {
+    /// Appends the text: `"{q} = {v:.3} within {lo}–{hi} (source)"` and the like, byte for
+    /// byte as `format!` writes it, with the numbers by [`Fixed`] and [`Short`] and the pieces
+    /// by [`cat!`] (a table with every column has five reasons a case; `core::fmt`'s float
+    /// formatting was 4 % of such a run, its machinery another 2 %).
+    pub fn put(&self, out: &mut String) {
+        let (q, v) = (self.quantity, Fixed::<3>(self.value));
+        let _ = match self.relation {
+            Relation::Within(lo, hi) => {
+                cat!(out, q, " = ", v, " within ", Short(lo), "–", Short(hi))
+            }
+            Relation::Outside(lo, hi) => {
+                cat!(out, q, " = ", v, " outside ", Short(lo), "–", Short(hi))
+            }
+            Relation::AtLeast(x) => cat!(out, q, " = ", v, " ≥ ", Short(x)),
+            Relation::Below(x) => cat!(out, q, " = ", v, " < ", Short(x)),
+            Relation::AtMost(x) => cat!(out, q, " = ", v, " ≤ ", Short(x)),
+            Relation::Above(x) => cat!(out, q, " = ", v, " > ", Short(x)),
+            Relation::Text => cat!(out, q),
+        };
+        if !self.source.is_empty() {
+            let _ = cat!(out, " (", self.source, ")");
+        }
+    }
+}
+
+impl std::fmt::Display for Reason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut text = String::new();
+        self.put(&mut text);
+        f.write_str(&text)
+    }
+}
+
+/// Appends the digits of `|k|` with `places` of them after a decimal point (`k` = 1234, three
+/// places → `1.234`; no point for none).
+fn push_fixed(out: &mut String, negative: bool, k: u64, places: usize) {
     let mut buf = [0u8; 32];
     let mut i = buf.len();
     let mut n = k;
@@ -120,7 +148,9 @@ fn write_fixed(
         buf[i] = b'-';
     }
     // Only ASCII digits, '.' and '-' were written.
-    f.write_str(std::str::from_utf8(&buf[i..]).map_err(|_| std::fmt::Error)?)
+    if let Ok(text) = std::str::from_utf8(&buf[i..]) {
+        out.push_str(text);
+    }
 }
 
 /// `{:.N}` of a float (N ≤ 6), as `format!` writes it (the exact binary value rounded half to
@@ -157,12 +187,23 @@ impl Fixed<3> {
     }
 }
 
+impl<const N: usize> Piece for Fixed<N> {
+    fn put(&self, out: &mut String) {
+        use std::fmt::Write;
+        match self.scaled() {
+            Some((negative, k)) => push_fixed(out, negative, k, N),
+            None => {
+                let _ = write!(out, "{:.*}", N, self.0);
+            }
+        }
+    }
+}
+
 impl<const N: usize> std::fmt::Display for Fixed<N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.scaled() {
-            Some((negative, k)) => write_fixed(f, negative, k, N),
-            None => write!(f, "{:.*}", N, self.0),
-        }
+        let mut text = String::new();
+        self.put(&mut text);
+        f.write_str(&text)
     }
 }
 
@@ -173,28 +214,31 @@ impl<const N: usize> std::fmt::Display for Fixed<N> {
 /// handling-quality tables' limits are all of that kind.
 struct Short(f64);
 
-impl std::fmt::Display for Short {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl Piece for Short {
+    fn put(&self, out: &mut String) {
+        use std::fmt::Write;
         let x = self.0;
         if x.is_finite() && x != 0.0 && x.abs() < 1e6 {
             let k = (x.abs() * 1000.0).round();
             if k / 1000.0 == x.abs() {
-                let k = k as u64;
-                let (int, mut frac, mut places) = (k / 1000, k % 1000, 3);
-                while places > 0 && frac % 10 == 0 {
-                    frac /= 10;
+                let (mut k, mut places) = (k as u64, 3);
+                while places > 0 && k % 10 == 0 {
+                    k /= 10;
                     places -= 1;
                 }
-                if x < 0.0 {
-                    f.write_str("-")?;
-                }
-                return match places {
-                    0 => write!(f, "{int}"),
-                    p => write!(f, "{int}.{frac:0p$}"),
-                };
+                push_fixed(out, x < 0.0, k, places);
+                return;
             }
         }
-        write!(f, "{x}")
+        let _ = write!(out, "{x}");
+    }
+}
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut text = String::new();
+        self.put(&mut text);
+        f.write_str(&text)
     }
 }
 

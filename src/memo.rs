@@ -86,9 +86,8 @@ thread_local! {
 /// [`Reason::text_key`]: formatting the five level reasons of a row with every column was a
 /// tenth of such a run (perf), and neighbouring cases mostly repeat them.
 pub fn reason_text(reason: &Reason, out: &mut String) {
-    use std::fmt::Write;
     let Some(key) = reason.text_key() else {
-        let _ = write!(out, "{reason}");
+        reason.put(out);
         return;
     };
     let hash = key.iter().fold(0u64, |h, &w| {
@@ -106,7 +105,7 @@ pub fn reason_text(reason: &Reason, out: &mut String) {
             }
             entry => {
                 let start = out.len();
-                let _ = write!(out, "{reason}");
+                reason.put(out);
                 let text = &out[start..];
                 match entry {
                     Some((k, kept)) => {
