@@ -599,7 +599,7 @@ pub fn part_writer<W: std::io::Write + Send>(
 
 /// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1
 /// (the float pages at [`FLOAT_ZSTD_LEVEL`], set by [`part_writer`]), byte-stream-split for
-/// floats and delta coding for `case_id` and the levels, dictionaries off for those, row groups
+/// floats, delta coding for `case_id`, plain levels, dictionaries off for those, row groups
 /// of about 4 M values (at most 65,536 rows), chunk statistics on.
 pub fn writer_props(
     cols: &[crate::study::columns::Column],
