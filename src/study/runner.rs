@@ -599,7 +599,7 @@ pub fn part_writer<W: std::io::Write + Send>(
 
 /// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1
 /// (the float pages at [`FLOAT_ZSTD_LEVEL`], set by [`part_writer`]), byte-stream-split for
-/// floats, delta coding for `case_id`, plain levels, dictionaries off for those, row groups
+/// floats and delta coding for `case_id` and the levels, dictionaries off for those, row groups
 /// of about 4 M values (at most 65,536 rows), chunk statistics on.
 pub fn writer_props(
     cols: &[crate::study::columns::Column],
@@ -626,12 +626,13 @@ pub fn writer_props(
         .set_column_dictionary_enabled(case_id, false);
     for c in cols {
         let encoding = match c.data_type {
-            // The levels (1–4) repeat from row to row: written plain (four bytes each), zstd
-            // takes their runs down to what delta coding gave (files 0.03 % larger), without
-            // the dictionary encoder's hash of every value (ninth session: 0.6 % of a
-            // default-columns run's instructions) or the delta encoder's miniblocks (eleventh
-            // session: 1.2 % of a default-columns run, 0.6 % with all columns).
-            arrow_schema::DataType::UInt8 => Encoding::PLAIN,
+            // The levels (1–4) repeat from row to row: delta-coded their miniblocks are a few
+            // bits wide, without the dictionary encoder's hash of every value (ninth session:
+            // 0.6 % of a default-columns run's instructions, files 0.05 % larger). Written
+            // plain they took 1.2 % fewer instructions still, but the crate's plain encoder
+            // holds a row group's values per column: 8 MiB more peak RSS at 1 M cases
+            // (eleventh session, 83 against 75 MiB).
+            arrow_schema::DataType::UInt8 => Encoding::DELTA_BINARY_PACKED,
             arrow_schema::DataType::Float64 => Encoding::BYTE_STREAM_SPLIT,
             _ => continue,
         };
