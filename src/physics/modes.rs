@@ -238,11 +238,8 @@ impl Options {
         }
         let (len, capacity) = (self.len, self.groups.len());
         match self.groups[..len].iter_mut().find(|g| g.0 == a) {
-            Some(g) => {
-                if cost.total_cmp(&g.1) == Less {
-                    g.1 = cost;
-                }
-            }
+            Some(g) if cost.total_cmp(&g.1) == Less => g.1 = cost,
+            Some(_) => {}
             None if len < capacity => {
                 self.groups[len] = (a, cost);
                 self.len += 1;
