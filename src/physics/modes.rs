@@ -212,8 +212,8 @@ fn admissible(partner: &[usize; 4], group: [usize; 2]) -> bool {
 
 /// The candidate assignments (at most 12), as they come: the cheapest (the first of equal
 /// costs; a NaN cost counts as infinite) and each first group's cheapest cost, for the
-/// runner-up. Kept as they come, the twelve were initialised, stored and scanned twice a
-/// matrix (0.6 % of a case); the costs compared are the same.
+/// runner-up. Kept in a list, the twelve were initialised, stored and scanned twice a matrix
+/// (0.4 % of a case's instructions); the costs compared are the same.
 struct Options {
     best: Option<(f64, [usize; 2], [usize; 2])>,
     /// First groups in the order they came, with their cheapest cost (at most six: the
