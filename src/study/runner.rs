@@ -178,14 +178,14 @@ pub fn evaluate_with(
 ) -> std::result::Result<(), Failure> {
     study.indices(case_id, idx);
     study.apply_case(work, idx, None).map_err(Failure::Failed)?;
+    planform.update(work);
     analyze_case(work, planform, warnings, out)
 }
 
-/// Analyses the case `work` holds, at its speed and altitude, on its planform (taken again if
-/// the case changed it).
+/// Analyses the case `work` holds, at its speed and altitude, on its planform (up to date).
 fn analyze_case(
     work: &Aircraft,
-    planform: &mut crate::analysis::Planform,
+    planform: &crate::analysis::Planform,
     warnings: bool,
     out: &mut Analysis,
 ) -> std::result::Result<(), Failure> {
@@ -193,8 +193,27 @@ fn analyze_case(
         speed: work.flight.speed,
         altitude: work.flight.altitude,
     };
-    planform.update(work);
     crate::analysis::analyze_into(work, planform, cond, warnings, out)
+}
+
+/// Per axis, whether one of its values changes the base aircraft's [`Planform`] (each tried
+/// on a copy; the planform holds its inputs, so a changed input is a changed planform). After
+/// a case that changed none of those axes the planform is not compared again: comparing its
+/// inputs was 0.8 % of a case.
+///
+/// [`Planform`]: crate::analysis::Planform
+fn planform_axes(study: &Study, base: &Aircraft) -> Vec<bool> {
+    let reference = crate::analysis::Planform::of(base);
+    study
+        .axes
+        .iter()
+        .map(|a| {
+            let mut probe = base.clone();
+            a.values.iter().any(|v| {
+                probe.apply(&a.setter, v) && crate::analysis::Planform::of(&probe) != reference
+            })
+        })
+        .collect()
 }
 
 /// What one worker keeps from case to case: the working copy of the aircraft, its planform,
@@ -208,6 +227,8 @@ struct CaseWorker {
     /// The case whose inputs `work` holds, all set (`None` before the first and after a
     /// setter failed).
     held: Option<u64>,
+    /// [`planform_axes`].
+    planform_axes: Vec<bool>,
     record: Analysis,
 }
 
@@ -216,6 +237,7 @@ impl CaseWorker {
         let work = base.clone();
         CaseWorker {
             planform: crate::analysis::Planform::of(&work),
+            planform_axes: planform_axes(study, &work),
             work,
             idx: vec![0; study.axes.len()],
             prev: vec![0; study.axes.len()],
@@ -226,27 +248,36 @@ impl CaseWorker {
 
     /// Evaluates case `case` as [`evaluate_with`] does; on success `self.record` holds its
     /// results. The case after the one held has its indices counted on and only the inputs
-    /// that changed set ([`Study::advance`], [`Study::apply_changed`]): the same inputs.
+    /// that changed set ([`Study::advance`], [`Study::apply_changed`]): the same inputs; its
+    /// planform is compared again only if an axis of [`planform_axes`] changed.
     fn evaluate(
         &mut self,
         study: &Study,
         case: u64,
         warnings: bool,
     ) -> std::result::Result<(), Failure> {
-        let applied = match self.held.take() {
+        let (applied, planform_may_change) = match self.held.take() {
             Some(held) if held + 1 == case => {
                 self.prev.copy_from_slice(&self.idx);
                 study.advance(&mut self.idx);
-                study.apply_changed(&mut self.work, &self.idx, &self.prev)
+                let changed = (self.idx.iter().zip(&self.prev).zip(&self.planform_axes))
+                    .any(|((k, before), &shapes)| shapes && k != before);
+                (
+                    study.apply_changed(&mut self.work, &self.idx, &self.prev),
+                    changed,
+                )
             }
             _ => {
                 study.indices(case, &mut self.idx);
-                study.apply_case(&mut self.work, &self.idx, None)
+                (study.apply_case(&mut self.work, &self.idx, None), true)
             }
         };
         applied.map_err(Failure::Failed)?;
         self.held = Some(case);
-        analyze_case(&self.work, &mut self.planform, warnings, &mut self.record)
+        if planform_may_change {
+            self.planform.update(&self.work);
+        }
+        analyze_case(&self.work, &self.planform, warnings, &mut self.record)
     }
 
     /// The axis values of the current case.
@@ -892,4 +923,44 @@ fn remove_outputs(out: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Case after case, a worker gives what a fresh working copy and planform give, on a grid
+    /// whose planform changes with one axis (sweep) and not with the others; `planform_axes`
+    /// tells them apart.
+    #[test]
+    fn worker_matches_fresh_cases_when_the_planform_changes() {
+        let text = r#"
+[study]
+name = "t"
+aircraft = "aircraft/a300.toml"
+[[axis]]
+path = "wing.sweep_quarter_chord_deg"
+values = [0.0, 28.0]
+[[axis]]
+path = "cg.x_over_mac"
+values = [0.2, 0.3]
+[[axis]]
+path = "flight.speed"
+values = [120.0, 180.0, 220.0]
+"#;
+        let study = Study::parse(text, "t.toml").unwrap();
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/aircraft/a300.toml");
+        let aircraft = std::fs::read_to_string(file).unwrap();
+        let base = crate::aircraft::load_aircraft(&aircraft, file, &study.fixed).unwrap();
+        let mut w = CaseWorker::new(&study, &base);
+        assert_eq!(w.planform_axes, vec![true, false, false]);
+        for case in 0..study.case_count() {
+            w.evaluate(&study, case, true).unwrap();
+            let mut idx = vec![0; study.axes.len()];
+            let fresh = evaluate(&study, &mut base.clone(), case, &mut idx).unwrap();
+            // As JSON: the records hold NaN where a reason has no value.
+            let json = |a: &Analysis| serde_json::to_string(a).unwrap();
+            assert_eq!(json(&w.record), json(&fresh), "case {case}");
+        }
+    }
 }
