@@ -138,12 +138,7 @@ mod tests {
     use super::*;
 
     fn a300() -> Aircraft {
-        crate::aircraft::load_aircraft(
-            include_str!("../../studies/aircraft/a300.toml"),
-            "a300.toml",
-            &[],
-        )
-        .unwrap()
+        crate::aircraft::a300_with(&[])
     }
 
     /// A setter gives the same aircraft as `--set` through the file reader.

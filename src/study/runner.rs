@@ -949,9 +949,7 @@ path = "flight.speed"
 values = [120.0, 180.0, 220.0]
 "#;
         let study = Study::parse(text, "t.toml").unwrap();
-        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/aircraft/a300.toml");
-        let aircraft = std::fs::read_to_string(file).unwrap();
-        let base = crate::aircraft::load_aircraft(&aircraft, file, &study.fixed).unwrap();
+        let base = crate::aircraft::a300_with(&study.fixed);
         let mut w = CaseWorker::new(&study, &base);
         assert_eq!(w.planform_axes, vec![true, false, false]);
         for case in 0..study.case_count() {

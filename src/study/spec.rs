@@ -636,8 +636,9 @@ impl Study {
     }
 
     /// Moves `idx` from the value indices of case `k` to those of case `k + 1` (the last axis
-    /// fastest, as [`Study::indices`] counts): a chunk's cases follow one another, and the
-    /// divisions of `indices` were 0.5 % of a case. Past the last case it wraps to case 0.
+    /// fastest, as [`Study::indices`] counts): a chunk's cases follow one another, and this
+    /// saves the divisions of `indices` (with [`Study::apply_changed`], 0.1 % of a case's
+    /// instructions). Past the last case it wraps to case 0.
     pub fn advance(&self, idx: &mut [usize]) {
         for d in self.dims.iter().rev() {
             let next = idx[d[0]] + 1;
@@ -658,8 +659,8 @@ impl Study {
     /// As [`Study::apply_case`] (without `replace`) on an aircraft that holds the case with
     /// value indices `prev` already: the plain inputs are set where their index changed, the
     /// derived tail ratios all (they read the plain inputs). The same aircraft results, as no
-    /// two axes set one path and a plain input's setter reads nothing else; most cases of a
-    /// grid change one axis or two (the setters' key lookups were 1.2 % of a case).
+    /// two axes set one path and a plain input's setter reads nothing else. Most cases of a
+    /// grid change one axis or two; the key lookups of the axes set remain (1.1 % of a case).
     pub fn apply_changed(
         &self,
         ac: &mut crate::aircraft::Aircraft,
@@ -783,9 +784,7 @@ values = [1]
             )
             .replace("[fixed.wing]\ndihedral_deg = 4.0\n", "");
         let s = Study::parse(&text, "t.toml").unwrap();
-        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/aircraft/a300.toml");
-        let text_ac = std::fs::read_to_string(file).unwrap();
-        let base = crate::aircraft::load_aircraft(&text_ac, file, &s.fixed).unwrap();
+        let base = crate::aircraft::a300_with(&s.fixed);
         let n = s.axes.len();
         let (mut idx, mut fresh, mut prev) = (vec![0; n], vec![0; n], vec![0; n]);
         let mut work = base.clone();

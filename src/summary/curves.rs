@@ -140,12 +140,7 @@ mod tests {
     use super::*;
 
     fn a300() -> Aircraft {
-        crate::aircraft::load_aircraft(
-            include_str!("../../studies/aircraft/a300.toml"),
-            "a300.toml",
-            &[],
-        )
-        .unwrap()
+        crate::aircraft::a300_with(&[])
     }
 
     /// Fig. 3.8: with speed the trim elevator moves trailing edge down ("pushing"), the more
