@@ -238,10 +238,11 @@ fn render_dynamics(s: &mut String, a: &Analysis, json: &Value) {
         ("Lateral model (4.50), stability axes", &d.lat),
     ] {
         let _ = writeln!(s, "\n{title}: ẋ = A x + B u");
+        let (states, inputs) = (m.states(), m.inputs());
         let _ = writeln!(
             s,
             "  {:<8} {:>11} {:>11} {:>11} {:>11} | {:>11} {:>11}",
-            "", m.states[0], m.states[1], m.states[2], m.states[3], m.inputs[0], m.inputs[1]
+            "", states[0], states[1], states[2], states[3], inputs[0], inputs[1]
         );
         for i in 0..4 {
             let row: Vec<String> = m.a[i]
@@ -252,13 +253,7 @@ fn render_dynamics(s: &mut String, a: &Analysis, json: &Value) {
                 .iter()
                 .map(|x| format!("{:>11}", fmt_num(&serde_json::json!(x))))
                 .collect();
-            let _ = writeln!(
-                s,
-                "  {:<8} {} | {}",
-                m.states[i],
-                row.join(" "),
-                b.join(" ")
-            );
+            let _ = writeln!(s, "  {:<8} {} | {}", states[i], row.join(" "), b.join(" "));
         }
     }
     let _ = writeln!(

@@ -13,13 +13,42 @@ use crate::physics::atmosphere::G0;
 pub type Mat4 = [[f64; 4]; 4];
 pub type Mat42 = [[f64; 2]; 4];
 
-/// A linear model ẋ = A x + B u with its state and input names.
+/// A linear model ẋ = A x + B u of one motion, whose state and input names it gives.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LinearModel {
     pub a: Mat4,
     pub b: Mat42,
-    pub states: [&'static str; 4],
-    pub inputs: [&'static str; 2],
+    /// The motion, for the names: held as their six string slices (96 bytes), the names were
+    /// copied with each model into every case's record.
+    pub motion: Motion,
+}
+
+/// The motion a [`LinearModel`] describes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Motion {
+    /// States ΔV, Δα, q, ΔΘ; inputs Δη, ΔδT (Eq. 4.12).
+    #[default]
+    Longitudinal,
+    /// States β, p, r, Φ; inputs ξ, ζ (Eq. 4.50).
+    Lateral,
+}
+
+impl LinearModel {
+    /// The states' names, in the order of A's rows.
+    pub fn states(&self) -> [&'static str; 4] {
+        match self.motion {
+            Motion::Longitudinal => ["dV", "dalpha", "q", "dTheta"],
+            Motion::Lateral => ["beta", "p", "r", "Phi"],
+        }
+    }
+
+    /// The inputs' names, in the order of B's columns.
+    pub fn inputs(&self) -> [&'static str; 2] {
+        match self.motion {
+            Motion::Longitudinal => ["eta", "delta_t"],
+            Motion::Lateral => ["xi", "zeta"],
+        }
+    }
 }
 
 /// The climb angle γ0 [rad] with its sine and cosine, taken once: the models of every case of
@@ -179,8 +208,7 @@ impl LongitudinalInputs {
         LinearModel {
             a,
             b,
-            states: ["dV", "dalpha", "q", "dTheta"],
-            inputs: ["eta", "delta_t"],
+            motion: Motion::Longitudinal,
         }
     }
 }
@@ -301,8 +329,7 @@ impl LateralInputs {
                 [d.n_xi, d.n_zeta],
                 [0.0, 0.0],
             ],
-            states: ["beta", "p", "r", "Phi"],
-            inputs: ["xi", "zeta"],
+            motion: Motion::Lateral,
         }
     }
 }

@@ -315,6 +315,9 @@ fn cli_report_of_every_shipped_aircraft_is_plausible() {
             "Tail sizing",
             "Lateral derivatives",
             "x_np_mac",
+            // The models' state and input names head their matrices' columns.
+            "dV      dalpha           q      dTheta |         eta     delta_t",
+            "beta           p           r         Phi |          xi        zeta",
         ] {
             assert!(
                 text.contains(heading),
