@@ -244,16 +244,16 @@ fn render_dynamics(s: &mut String, a: &Analysis, json: &Value) {
             "  {:<8} {:>11} {:>11} {:>11} {:>11} | {:>11} {:>11}",
             "", states[0], states[1], states[2], states[3], inputs[0], inputs[1]
         );
-        for i in 0..4 {
-            let row: Vec<String> = m.a[i]
+        for ((state, a_row), b_row) in states.iter().zip(&m.a).zip(&m.b) {
+            let row: Vec<String> = a_row
                 .iter()
                 .map(|x| format!("{:>11}", fmt_num(&serde_json::json!(x))))
                 .collect();
-            let b: Vec<String> = m.b[i]
+            let b: Vec<String> = b_row
                 .iter()
                 .map(|x| format!("{:>11}", fmt_num(&serde_json::json!(x))))
                 .collect();
-            let _ = writeln!(s, "  {:<8} {} | {}", states[i], row.join(" "), b.join(" "));
+            let _ = writeln!(s, "  {:<8} {} | {}", state, row.join(" "), b.join(" "));
         }
     }
     let _ = writeln!(
