@@ -367,6 +367,37 @@ pub fn roll_time_constant_approx(l_p: f64) -> f64 {
 
 /// |Φ/β| of the eigenvector of eigenvalue `lambda` (β component set to 1; rows p, r, Φ).
 fn phi_over_beta(a: &Mat4, lambda: C64) -> Option<f64> {
+    if a[1][3] == 0.0 && a[2][3] == 0.0 && a[3][0] == 0.0 && a[3][3] == 0.0 {
+        return phi_over_beta_lateral(a, lambda);
+    }
+    phi_over_beta_any(a, lambda)
+}
+
+/// [`phi_over_beta`] for a matrix of the form of Eq. (4.50), where L and N do not depend on Φ
+/// and Φ̇ not on β or Φ (a13 = a23 = a30 = a33 = 0): Cramer's rule of
+/// [`phi_over_beta_any`] without the products with those zeros, and with the real entries
+/// multiplied as reals. Each product left out is ±0 and each real's imaginary part a zero, so
+/// every other operation has the same operands: the same |Φ/β| bit for bit (at most a zero's
+/// sign differs on the way), in fewer than half the operations (0.3 % of a case).
+fn phi_over_beta_lateral(a: &Mat4, lambda: C64) -> Option<f64> {
+    let (a10, a12, a20, a21, a31, a32) = (a[1][0], a[1][2], a[2][0], a[2][1], a[3][1], a[3][2]);
+    // The complex diagonal of M = A − λI in rows 1..3.
+    let x00 = C64::new(a[1][1] - lambda.re, -lambda.im);
+    let x11 = C64::new(a[2][2] - lambda.re, -lambda.im);
+    let x22 = -lambda;
+    let d = x00 * (x11 * x22) - (x22 * a21) * a12;
+    if abs(d) < 1e-300 {
+        return None;
+    }
+    // The Φ column replaced by the right-hand side (−a10, −a20, 0).
+    let minor = C64::new(a21 * a32 - x11.re * a31, -(x11.im * a31));
+    let num = x00 * (a20 * a32) - C64::new(a12 * (a20 * a31), 0.0) + minor * -a10;
+    let n = abs(num / d);
+    n.is_finite().then_some(n)
+}
+
+/// [`phi_over_beta`] for any matrix, by Cramer's rule.
+fn phi_over_beta_any(a: &Mat4, lambda: C64) -> Option<f64> {
     let m = |i: usize, j: usize| {
         C64::new(a[i][j], 0.0) - if i == j { lambda } else { C64::new(0.0, 0.0) }
     };
@@ -651,6 +682,54 @@ mod tests {
         }
         assert_eq!(partners(&sets[0], eigen::Method::Quartic), [1, 0, 3, 2]);
         assert_eq!(partners(&sets[2], eigen::Method::Quartic), [0, 1, 3, 2]);
+    }
+
+    /// The lateral form's |Φ/β| is the general one's bit for bit: for the shipped aircraft's
+    /// Dutch rolls and for random matrices of that form and eigenvalues, zeros included.
+    #[test]
+    fn phi_over_beta_of_the_lateral_form_is_the_general_one() {
+        use proptest::prelude::*;
+        let check = |a: &Mat4, lambda: C64| {
+            let (fast, any) = (phi_over_beta(a, lambda), phi_over_beta_any(a, lambda));
+            assert_eq!(
+                fast.map(f64::to_bits),
+                any.map(f64::to_bits),
+                "{a:?} {lambda}"
+            );
+        };
+        for speed in [70.0, 150.0, 230.0] {
+            let ac = crate::aircraft::a300_with(&[]);
+            let cond = crate::analysis::Condition {
+                speed,
+                altitude: 3000.0,
+            };
+            let a = crate::analysis::analyze(&ac, cond).unwrap().dynamics.lat.a;
+            let m = lateral_modes(&a, speed).unwrap();
+            assert!(m.dutch_roll.oscillatory && m.dutch_roll_phi_over_beta.is_some());
+            check(&a, C64::new(m.dutch_roll.eig_re, m.dutch_roll.eig_im));
+            check(&a, C64::new(0.0, 0.0));
+        }
+        let entry = prop_oneof![Just(0.0), Just(-0.0), Just(1.0), -30.0..30.0_f64];
+        let mut runner = proptest::test_runner::TestRunner::default();
+        runner
+            .run(
+                &(
+                    proptest::array::uniform8(entry.clone()),
+                    entry.clone(),
+                    entry,
+                ),
+                |(e, re, im)| {
+                    let a = [
+                        [-0.1, 0.0, -1.0, 0.1],
+                        [e[0], e[1], e[2], 0.0],
+                        [e[3], e[4], e[5], 0.0],
+                        [0.0, e[6], e[7], 0.0],
+                    ];
+                    check(&a, C64::new(re, im));
+                    Ok(())
+                },
+            )
+            .unwrap();
     }
 
     /// A coupled roll-spiral oscillation (lateral phugoid): weak roll damping, strong dihedral
