@@ -1,8 +1,9 @@
 //! Eigenvalues of 4×4 real state matrices.
 //!
-//! Fast path: the characteristic polynomial (Faddeev–LeVerrier), its roots in closed form
-//! (Ferrari, with the *largest* real root of the resolvent cubic, which keeps the two
-//! quadratic factors real and well conditioned), two Newton steps on each root. The roots of
+//! Fast path: the characteristic polynomial (principal minors, without the products of the
+//! state matrices' known zeros and one), its roots in closed form (Ferrari, with the
+//! *largest* real root of the resolvent cubic, which keeps the two quadratic factors real and
+//! well conditioned), two Newton steps on each root. The roots of
 //! the two real quadratic factors are exactly real or exactly conjugate. Safe path: when a
 //! root fails the residual check (or anything is not finite) the Schur decomposition of
 //! nalgebra is used instead. Measured speeds are in `../shared/notes/rust-stack.md` and the
@@ -24,27 +25,184 @@ pub enum Method {
 /// c0 = det A (about a third of the operations of the Faddeev–LeVerrier recursion's three
 /// matrix products; the 2×2 minors of rows 2–3 serve both the 3×3 minors and det A).
 pub fn char_poly(a: &[[f64; 4]; 4]) -> [f64; 4] {
-    // m(i, j, k, l): the 2×2 minor of rows (i, j) and columns (k, l).
-    let m = |i: usize, j: usize, k: usize, l: usize| a[i][k] * a[j][l] - a[i][l] * a[j][k];
-    let c3 = -(a[0][0] + a[1][1] + a[2][2] + a[3][3]);
-    let c2 = m(0, 1, 0, 1)
-        + m(0, 2, 0, 2)
-        + m(0, 3, 0, 3)
-        + m(1, 2, 1, 2)
-        + m(1, 3, 1, 3)
-        + m(2, 3, 2, 3);
-    // 3×3 principal minor of rows/columns (i, j, k), expanded along row i.
-    let p3 = |i: usize, j: usize, k: usize| {
-        a[i][i] * m(j, k, j, k) - a[i][j] * m(j, k, i, k) + a[i][k] * m(j, k, i, j)
-    };
-    let c1 = -(p3(0, 1, 2) + p3(0, 1, 3) + p3(0, 2, 3) + p3(1, 2, 3));
+    char_poly_of(a, &[[Cell::Any; 4]; 4])
+}
+
+/// What a structured matrix holds in one place.
+#[derive(Clone, Copy, PartialEq)]
+enum Cell {
+    Zero,
+    One,
+    Any,
+}
+
+/// The zeros and the one of the longitudinal matrix (Eq. 4.12, states ΔV, Δα, q, ΔΘ): X does
+/// not depend on q, and ΔΘ̇ = q.
+const LONGITUDINAL: [[Cell; 4]; 4] = {
+    use Cell::{Any, One, Zero};
+    [
+        [Any, Any, Zero, Any],
+        [Any, Any, Any, Any],
+        [Any, Any, Any, Any],
+        [Zero, Zero, One, Zero],
+    ]
+};
+
+/// The zeros of the lateral matrix (Eq. 4.50, states β, p, r, Φ): L and N do not depend on
+/// Φ, Φ̇ not on β or Φ.
+const LATERAL: [[Cell; 4]; 4] = {
+    use Cell::{Any, Zero};
+    [
+        [Any, Any, Any, Any],
+        [Any, Any, Any, Zero],
+        [Any, Any, Any, Zero],
+        [Zero, Any, Any, Zero],
+    ]
+};
+
+/// `a` has the zeros and ones of `pattern`.
+#[inline(always)]
+fn fits(a: &[[f64; 4]; 4], pattern: &[[Cell; 4]; 4]) -> bool {
+    // Plain loops over the indices, which the compiler unrolls to the pattern's few tests (an
+    // iterator chain of `flatten` and `zip` cost a tenth of the eigenvalues).
+    let mut fits = true;
+    for i in 0..4 {
+        for j in 0..4 {
+            fits &= match pattern[i][j] {
+                Cell::Zero => a[i][j] == 0.0,
+                Cell::One => a[i][j] == 1.0,
+                Cell::Any => true,
+            };
+        }
+    }
+    fits
+}
+
+/// A matrix entry in the characteristic polynomial of a structured matrix: the products with
+/// a known zero or one are left out (the compiler folds the matches of a constant pattern).
+/// With finite entries each product left out is ±0 or exact, and adding ±0 changes nothing
+/// but a zero's sign, so every other operation has the same operands as in the general form:
+/// the same coefficients bit for bit, but for the sign of a zero (tested). With the two state
+/// matrices' patterns, 1.4 % fewer instructions a case.
+#[derive(Clone, Copy)]
+enum Entry {
+    Zero,
+    One,
+    Value(f64),
+}
+
+impl Entry {
+    #[inline(always)]
+    fn value(self) -> f64 {
+        match self {
+            Entry::Zero => 0.0,
+            Entry::One => 1.0,
+            Entry::Value(x) => x,
+        }
+    }
+}
+
+impl std::ops::Mul for Entry {
+    type Output = Entry;
+    #[inline(always)]
+    fn mul(self, other: Entry) -> Entry {
+        match (self, other) {
+            (Entry::Zero, _) | (_, Entry::Zero) => Entry::Zero,
+            (Entry::One, x) | (x, Entry::One) => x,
+            (x, y) => Entry::Value(x.value() * y.value()),
+        }
+    }
+}
+
+impl std::ops::Add for Entry {
+    type Output = Entry;
+    #[inline(always)]
+    fn add(self, other: Entry) -> Entry {
+        match (self, other) {
+            (Entry::Zero, x) | (x, Entry::Zero) => x,
+            (x, y) => Entry::Value(x.value() + y.value()),
+        }
+    }
+}
+
+impl std::ops::Sub for Entry {
+    type Output = Entry;
+    #[inline(always)]
+    fn sub(self, other: Entry) -> Entry {
+        match (self, other) {
+            (x, Entry::Zero) => x,
+            (Entry::Zero, y) => -y,
+            (x, y) => Entry::Value(x.value() - y.value()),
+        }
+    }
+}
+
+impl std::ops::Neg for Entry {
+    type Output = Entry;
+    #[inline(always)]
+    fn neg(self) -> Entry {
+        match self {
+            Entry::Zero => Entry::Zero,
+            x => Entry::Value(-x.value()),
+        }
+    }
+}
+
+/// [`char_poly`] of a matrix with the zeros and ones of `pattern` (which it must have).
+#[inline(always)]
+fn char_poly_of(a: &[[f64; 4]; 4], pattern: &[[Cell; 4]; 4]) -> [f64; 4] {
+    // Functions that are always inlined, called through macros: the pattern's matches fold
+    // only where every call is inlined, and with closures 12 % more instructions a case were
+    // run (cachegrind).
+    #[inline(always)]
+    fn e(a: &[[f64; 4]; 4], pattern: &[[Cell; 4]; 4], i: usize, j: usize) -> Entry {
+        match pattern[i][j] {
+            Cell::Zero => Entry::Zero,
+            Cell::One => Entry::One,
+            Cell::Any => Entry::Value(a[i][j]),
+        }
+    }
+    // The 2×2 minor of rows (i, j) and columns (k, l).
+    #[inline(always)]
+    fn minor(a: &[[f64; 4]; 4], p: &[[Cell; 4]; 4], [i, j, k, l]: [usize; 4]) -> Entry {
+        e(a, p, i, k) * e(a, p, j, l) - e(a, p, i, l) * e(a, p, j, k)
+    }
+    // The 3×3 principal minor of rows and columns (i, j, k), expanded along row i.
+    #[inline(always)]
+    fn minor3(a: &[[f64; 4]; 4], p: &[[Cell; 4]; 4], [i, j, k]: [usize; 3]) -> Entry {
+        e(a, p, i, i) * minor(a, p, [j, k, j, k]) - e(a, p, i, j) * minor(a, p, [j, k, i, k])
+            + e(a, p, i, k) * minor(a, p, [j, k, i, j])
+    }
+    macro_rules! e {
+        ($i:expr, $j:expr) => {
+            e(a, pattern, $i, $j)
+        };
+    }
+    macro_rules! m {
+        ($i:expr, $j:expr, $k:expr, $l:expr) => {
+            minor(a, pattern, [$i, $j, $k, $l])
+        };
+    }
+    macro_rules! p3 {
+        ($i:expr, $j:expr, $k:expr) => {
+            minor3(a, pattern, [$i, $j, $k])
+        };
+    }
+    let c3 = -(e!(0, 0) + e!(1, 1) + e!(2, 2) + e!(3, 3));
+    let c2 = m!(0, 1, 0, 1)
+        + m!(0, 2, 0, 2)
+        + m!(0, 3, 0, 3)
+        + m!(1, 2, 1, 2)
+        + m!(1, 3, 1, 3)
+        + m!(2, 3, 2, 3);
+    let c1 = -(p3!(0, 1, 2) + p3!(0, 1, 3) + p3!(0, 2, 3) + p3!(1, 2, 3));
     // det A by Laplace along rows 0–1 and 2–3 (six complementary 2×2 minors).
-    let c0 = m(0, 1, 0, 1) * m(2, 3, 2, 3) - m(0, 1, 0, 2) * m(2, 3, 1, 3)
-        + m(0, 1, 0, 3) * m(2, 3, 1, 2)
-        + m(0, 1, 1, 2) * m(2, 3, 0, 3)
-        - m(0, 1, 1, 3) * m(2, 3, 0, 2)
-        + m(0, 1, 2, 3) * m(2, 3, 0, 1);
-    [c3, c2, c1, c0]
+    let c0 = m!(0, 1, 0, 1) * m!(2, 3, 2, 3) - m!(0, 1, 0, 2) * m!(2, 3, 1, 3)
+        + m!(0, 1, 0, 3) * m!(2, 3, 1, 2)
+        + m!(0, 1, 1, 2) * m!(2, 3, 0, 3)
+        - m!(0, 1, 1, 3) * m!(2, 3, 0, 2)
+        + m!(0, 1, 2, 3) * m!(2, 3, 0, 1);
+    [c3, c2, c1, c0].map(Entry::value)
 }
 
 /// p(s) and p'(s) of the monic quartic with coefficients `c` (Horner).
@@ -274,7 +432,14 @@ pub fn eigenvalues(a: &[[f64; 4]; 4]) -> Option<([C64; 4], Method)> {
     if !finite {
         return None;
     }
-    let c = char_poly(a);
+    // The state matrices' zeros and one left out where they hold.
+    let c = if fits(a, &LONGITUDINAL) {
+        char_poly_of(a, &LONGITUDINAL)
+    } else if fits(a, &LATERAL) {
+        char_poly_of(a, &LATERAL)
+    } else {
+        char_poly(a)
+    };
     let mut roots = quartic_roots(&c);
     polish(&c, &mut roots);
     // A conjugate partner (set by `polish`) has its partner's residual: checked once.
@@ -457,6 +622,50 @@ mod tests {
         }
         assert_eq!(cube_root(0.0), 0.0);
         assert_eq!(cube_root(27.0), 3.0);
+    }
+
+    /// The structured coefficients are the general ones, bit for bit but for a zero's sign,
+    /// on random matrices of each pattern (entries zero, one or any); and the models the
+    /// analysis builds have their pattern, so that the structured form serves them.
+    #[test]
+    fn structured_char_poly_is_the_general_one() {
+        use proptest::prelude::*;
+        let entry = prop_oneof![Just(0.0), Just(-0.0), Just(1.0), -50.0..50.0_f64];
+        let mut runner = proptest::test_runner::TestRunner::default();
+        for pattern in [LONGITUDINAL, LATERAL] {
+            runner
+                .run(&proptest::array::uniform16(entry.clone()), |e| {
+                    let mut a = [[0.0; 4]; 4];
+                    for (k, x) in e.into_iter().enumerate() {
+                        let (i, j) = (k / 4, k % 4);
+                        a[i][j] = match pattern[i][j] {
+                            Cell::Zero => 0.0,
+                            Cell::One => 1.0,
+                            Cell::Any => x,
+                        };
+                    }
+                    assert!(fits(&a, &pattern));
+                    let (got, want) = (char_poly_of(&a, &pattern), char_poly(&a));
+                    for (g, w) in got.iter().zip(want) {
+                        assert!(*g == w && (w == 0.0 || g.to_bits() == w.to_bits()));
+                        assert_eq!(*g == 0.0, w == 0.0, "{a:?}");
+                    }
+                    Ok(())
+                })
+                .unwrap();
+        }
+        let long = crate::physics::dynamics::tests::long_example().model().a;
+        assert!(fits(&long, &LONGITUDINAL));
+        let mut off = long;
+        off[3][2] = 1.0 + f64::EPSILON;
+        assert!(!fits(&off, &LONGITUDINAL));
+        let ac = crate::aircraft::a300_with(&["flight.climb_angle_deg=3".to_string()]);
+        let cond = crate::analysis::Condition {
+            speed: 120.0,
+            altitude: 2000.0,
+        };
+        let lat = crate::analysis::analyze(&ac, cond).unwrap().dynamics.lat.a;
+        assert!(fits(&lat, &LATERAL));
     }
 
     /// The principal-minor coefficients against the Faddeev–LeVerrier recursion
