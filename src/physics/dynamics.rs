@@ -225,10 +225,12 @@ impl LateralInertia {
     /// Rotates (Ix, Iz, Ixz) about y by `angle` (from the given axes to axes whose x lies
     /// `angle` lower, e.g. body → stability by αTr + ι, cf. Eq. 4.44):
     /// Ix' = Ix c² + Iz s² − Ixz sin2ε, Iz' = Ix s² + Iz c² + Ixz sin2ε,
-    /// Ixz' = ½(Ix − Iz) sin2ε + Ixz cos2ε (Etkin & Reid, 3rd ed., §4.7).
+    /// Ixz' = ½(Ix − Iz) sin2ε + Ixz cos2ε (Etkin & Reid, 3rd ed., §4.7). The double angle's
+    /// sine and cosine from the single one's, sin2ε = 2 s c, cos2ε = (c − s)(c + s): two
+    /// library calls fewer a case (1 % of its instructions), within an ulp or two of theirs.
     pub fn rotated(self, angle: f64) -> Self {
-        let (c, s) = (angle.cos(), angle.sin());
-        let (s2, c2) = ((2.0 * angle).sin(), (2.0 * angle).cos());
+        let (s, c) = angle.sin_cos();
+        let (s2, c2) = (2.0 * s * c, (c - s) * (c + s));
         LateralInertia {
             ix: self.ix * c * c + self.iz * s * s - self.ixz * s2,
             iz: self.ix * s * s + self.iz * c * c + self.ixz * s2,
@@ -472,6 +474,25 @@ pub(crate) mod tests {
                 && (back.iz - i.iz).abs() < 1e-6
                 && (back.ixz - i.ixz).abs() < 1e-6
         );
+        // The double angle from the single one: as with the library's sin 2ε and cos 2ε, to a
+        // few ulp of the moments, over body-axis angles of either sign.
+        for k in -50..=50 {
+            let e = 0.01 * f64::from(k);
+            let (s2, c2) = ((2.0 * e).sin(), (2.0 * e).cos());
+            let (c, s) = (e.cos(), e.sin());
+            let want = LateralInertia {
+                ix: i.ix * c * c + i.iz * s * s - i.ixz * s2,
+                iz: i.ix * s * s + i.iz * c * c + i.ixz * s2,
+                ixz: 0.5 * (i.ix - i.iz) * s2 + i.ixz * c2,
+            };
+            let got = i.rotated(e);
+            for (g, w) in [(got.ix, want.ix), (got.iz, want.iz), (got.ixz, want.ixz)] {
+                assert!((g - w).abs() <= 1e-15 * i.iz, "ε = {e}: {g} against {w}");
+            }
+        }
+        // Into the principal axes, tan 2ε = 2 Ixz/(Ix − Iz): the product of inertia vanishes.
+        let principal = i.rotated(0.5 * (-2.0 * i.ixz / (i.ix - i.iz)).atan());
+        assert!(principal.ixz.abs() < 1e-9 * i.iz, "{principal:?}");
     }
 
     fn derivative_example() -> crate::physics::lateral::LateralDerivatives {
