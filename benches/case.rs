@@ -54,7 +54,7 @@ fn dynamics_case(b: Bencher) {
     b.bench(|| {
         let t = trim(black_box(&td), black_box(basis.cl));
         let bs = Basis {
-            alpha_tr: t.alpha,
+            alpha_tr: stabsweep::physics::dynamics::Angle::new(t.alpha),
             ..basis
         };
         dynamics(&inputs(black_box(&ac), &bs))

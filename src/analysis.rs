@@ -733,7 +733,14 @@ pub fn lateral_on(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<Later
     Ok(LateralPoint {
         derivatives: ld,
         spiral_criterion: lateral::spiral_criterion(&ld),
-        inputs: crate::dynamic_analysis::lateral_inputs(ac, t.rho, t.v, t.trim.alpha, pf.climb, ld),
+        inputs: crate::dynamic_analysis::lateral_inputs(
+            ac,
+            t.rho,
+            t.v,
+            crate::physics::dynamics::Angle::new(t.trim.alpha),
+            pf.climb,
+            ld,
+        ),
     })
 }
 
@@ -1032,8 +1039,11 @@ pub fn analyze_into(
     }
 
     // ---- Chapter 4: trim thrust (Eq. 2.36), linear models, modes, levels.
-    let sigma_t = ac.propulsion.thrust_angle_deg;
-    let thrust_trim = (weight * pf.climb.sin + q_bar * s * cd) / (trim.alpha + sigma_t).cos();
+    // αTr with its sine and cosine, once: the thrust line (αTr + σ), the inertia axes (αTr + ι)
+    // and the pitch attitude (γ0 + αTr) follow by the addition theorems.
+    let alpha_tr = crate::physics::dynamics::Angle::new(trim.alpha);
+    let thrust_line = alpha_tr.plus(crate::memo::angle(ac.propulsion.thrust_angle_deg));
+    let thrust_trim = (weight * pf.climb.sin + q_bar * s * cd) / thrust_line.cos;
     let throttle_trim = if f_max > 0.0 {
         thrust_trim / f_max
     } else {
@@ -1087,7 +1097,7 @@ pub fn analyze_into(
     let basis = crate::dynamic_analysis::Basis {
         rho,
         v,
-        alpha_tr: trim.alpha,
+        alpha_tr,
         climb: pf.climb,
         cl,
         cd,

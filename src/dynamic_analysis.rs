@@ -4,7 +4,7 @@
 
 use crate::aircraft::{AircraftClass, InertiaForm};
 use crate::handling::{self, Category, Rating};
-use crate::physics::dynamics::{LateralInputs, LinearModel, LongitudinalInputs};
+use crate::physics::dynamics::{Angle, LateralInputs, LinearModel, LongitudinalInputs};
 use crate::physics::modes::{self, LateralModes, LongitudinalModes, Mode};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
@@ -219,8 +219,8 @@ pub struct DynamicsInputs {
 pub struct Basis {
     pub rho: f64,
     pub v: f64,
-    /// αTr from the zero-lift line [rad]; the climb angle γ0.
-    pub alpha_tr: f64,
+    /// αTr from the zero-lift line [rad] with its sine and cosine; the climb angle γ0.
+    pub alpha_tr: Angle,
     pub climb: crate::physics::dynamics::Climb,
     pub cl: f64,
     pub cd: f64,
@@ -249,7 +249,7 @@ impl Basis {
         Basis {
             rho: a.density,
             v: a.speed,
-            alpha_tr: a.alpha_trim_deg.to_radians(),
+            alpha_tr: Angle::new(a.alpha_trim_deg.to_radians()),
             climb: crate::physics::dynamics::Climb::new(a.climb_angle_deg.to_radians()),
             cl: a.cl_trim,
             cd: a.cd_trim,
@@ -283,8 +283,9 @@ pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
             s: ac.wing.area,
             l_mu: ac.wing.mac,
             climb: b.climb,
-            alpha_tr: b.alpha_tr,
-            thrust_angle: ac.propulsion.thrust_angle_deg,
+            thrust_line: b
+                .alpha_tr
+                .plus(crate::memo::angle(ac.propulsion.thrust_angle_deg)),
             r_t: ac.propulsion.z_thrust,
             // A negative trim thrust (steep descent) is reported as no trim; the thrust–speed
             // coupling of the linear model uses idle thrust then, not a reversed one.
@@ -319,7 +320,7 @@ pub fn lateral_inputs(
     ac: &crate::aircraft::Aircraft,
     rho: f64,
     v: f64,
-    alpha_tr: f64,
+    alpha_tr: Angle,
     climb: crate::physics::dynamics::Climb,
     d: crate::physics::lateral::LateralDerivatives,
 ) -> LateralInputs {
@@ -332,7 +333,7 @@ pub fn lateral_inputs(
         inertia: lateral_inertia(ac, alpha_tr),
         // Θ0 = γ0 + αTr (Eq. 4.2): Φ is the bank of the frame aligned with the zero-lift
         // line; the inertia and body-axis derivatives are rotated by αTr + ι separately.
-        theta0: climb.gamma0 + alpha_tr,
+        theta0: climb.plus(alpha_tr),
         climb,
         d,
     }
@@ -413,7 +414,7 @@ pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<
 /// Lateral inertia in stability axes from the file's inertia (Eq. 4.44 vs 4.45).
 pub fn lateral_inertia(
     ac: &crate::aircraft::Aircraft,
-    alpha_tr: f64,
+    alpha_tr: Angle,
 ) -> crate::physics::dynamics::LateralInertia {
     use crate::aircraft::InertiaAxes;
     use crate::physics::dynamics::LateralInertia;
@@ -427,7 +428,9 @@ pub fn lateral_inertia(
         (InertiaForm::SmallAngle, _) => LateralInertia { ixz: 0.0, ..given },
         (InertiaForm::Stability, InertiaAxes::Stability) => given,
         // Body or principal axes at ι above the zero-lift line: rotate by αTr + ι.
-        (InertiaForm::Stability, _) => given.rotated(alpha_tr + ac.mass.axes_angle_deg),
+        (InertiaForm::Stability, _) => {
+            given.rotated(alpha_tr.plus(crate::memo::angle(ac.mass.axes_angle_deg)))
+        }
     }
 }
 

@@ -10,6 +10,7 @@
 
 use crate::handling::{Reason, ReasonKey};
 use crate::physics::atmosphere::{self, Atmosphere};
+use crate::physics::dynamics::Angle;
 use std::cell::Cell;
 
 /// Entries of the `powf` memo (direct-mapped): a study's speeds, each paired with its two
@@ -70,6 +71,32 @@ pub fn powf(base: f64, exponent: f64) -> f64 {
             valid: true,
         });
         value
+    })
+}
+
+/// Entries of the angle memo (direct-mapped, per thread): an aircraft's few constant angles.
+const ANGLE_SLOTS: usize = 8;
+
+thread_local! {
+    static ANGLES: [Cell<Option<Angle>>; ANGLE_SLOTS] =
+        const { [const { Cell::new(None) }; ANGLE_SLOTS] };
+}
+
+/// [`Angle::new`] of `rad`, remembered per thread: the thrust angle σ and the inertia axes'
+/// angle ι of an aircraft, added to each case's trim angle (a sine and cosine a case each).
+pub fn angle(rad: f64) -> Angle {
+    let bits = rad.to_bits();
+    let slot = (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - 3)) as usize;
+    ANGLES.with(|table| {
+        let cell = &table[slot];
+        match cell.get() {
+            Some(a) if a.rad.to_bits() == bits => a,
+            _ => {
+                let a = Angle::new(rad);
+                cell.set(Some(a));
+                a
+            }
+        }
     })
 }
 
@@ -145,6 +172,13 @@ mod tests {
                     assert_eq!(got.to_bits(), want.to_bits(), "{b}^{e}, round {round}");
                 }
             }
+        }
+        for round in 0..2 {
+            for k in -40..40 {
+                let rad = 0.0123 * f64::from(k);
+                assert_eq!(angle(rad), Angle::new(rad), "{rad}, round {round}");
+            }
+            assert_eq!(angle(-0.0).rad.to_bits(), (-0.0f64).to_bits());
         }
         for h in [0.0, 11_000.0, 0.0, 5_000.5, 5_000.5, -300.0] {
             assert_eq!(isa(h), atmosphere::isa(h));

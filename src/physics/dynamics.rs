@@ -51,21 +51,33 @@ impl LinearModel {
     }
 }
 
-/// The climb angle γ0 [rad] with its sine and cosine, taken once: the models of every case of
-/// a study at one climb angle use them (two library calls a case when each model took them).
+/// An angle [rad] with its sine and cosine, taken once: the climb angle γ0, the same for every
+/// case of most studies, and the trim angle αTr, from which the thrust line's, the inertia
+/// axes' and the pitch attitude's angles follow by the addition theorems (a library call each
+/// when every model took its own: 1.3 % of a case's instructions).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Climb {
-    pub gamma0: f64,
+pub struct Angle {
+    pub rad: f64,
     pub sin: f64,
     pub cos: f64,
 }
 
-impl Climb {
-    pub fn new(gamma0: f64) -> Climb {
-        Climb {
-            gamma0,
-            sin: gamma0.sin(),
-            cos: gamma0.cos(),
+/// The climb angle γ0 with its sine and cosine.
+pub type Climb = Angle;
+
+impl Angle {
+    pub fn new(rad: f64) -> Angle {
+        let (sin, cos) = rad.sin_cos();
+        Angle { rad, sin, cos }
+    }
+
+    /// The sum of two angles, its sine and cosine by the addition theorems: within an ulp or
+    /// two of [`Angle::new`] of the sum, without a library call.
+    pub fn plus(self, other: Angle) -> Angle {
+        Angle {
+            rad: self.rad + other.rad,
+            sin: self.sin * other.cos + self.cos * other.sin,
+            cos: self.cos * other.cos - self.sin * other.sin,
         }
     }
 }
@@ -80,10 +92,10 @@ pub struct LongitudinalInputs {
     pub iy: f64,
     pub s: f64,
     pub l_mu: f64,
-    /// Climb angle γ0, trim angle of attack αTr (from the zero-lift line), thrust angle σ [rad].
+    /// Climb angle γ0; the thrust line's angle to the flight path, αTr + σ (trim angle of
+    /// attack from the zero-lift line plus the thrust angle) [rad].
     pub climb: Climb,
-    pub alpha_tr: f64,
-    pub thrust_angle: f64,
+    pub thrust_line: Angle,
     /// Thrust lever arm rT [m] (+ thrust line below the CG: nose-up moment).
     pub r_t: f64,
     /// Trim thrust F [N], maximum thrust Fmax at this condition [N], speed exponent nV.
@@ -173,10 +185,7 @@ impl LongitudinalInputs {
     pub fn model(&self) -> LinearModel {
         let d = self.dimensional();
         let (v, g0) = (self.v0, self.climb);
-        let (ca, sa) = (
-            (self.alpha_tr + self.thrust_angle).cos(),
-            (self.alpha_tr + self.thrust_angle).sin(),
-        );
+        let (ca, sa) = (self.thrust_line.cos, self.thrust_line.sin);
         let mut a = [
             [d.x_v + d.f_tv * ca, d.x_alpha, 0.0, -G0 * g0.cos],
             [
@@ -227,9 +236,9 @@ impl LateralInertia {
     /// Ix' = Ix c² + Iz s² − Ixz sin2ε, Iz' = Ix s² + Iz c² + Ixz sin2ε,
     /// Ixz' = ½(Ix − Iz) sin2ε + Ixz cos2ε (Etkin & Reid, 3rd ed., §4.7). The double angle's
     /// sine and cosine from the single one's, sin2ε = 2 s c, cos2ε = (c − s)(c + s): two
-    /// library calls fewer a case (1 % of its instructions), within an ulp or two of theirs.
-    pub fn rotated(self, angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+    /// library calls fewer a case (0.7 % of its instructions), within an ulp or two of theirs.
+    pub fn rotated(self, angle: Angle) -> Self {
+        let (s, c) = (angle.sin, angle.cos);
         let (s2, c2) = (2.0 * s * c, (c - s) * (c + s));
         LateralInertia {
             ix: self.ix * c * c + self.iz * s * s - self.ixz * s2,
@@ -248,7 +257,8 @@ pub struct LateralInputs {
     pub s: f64,
     pub half_span: f64,
     pub inertia: LateralInertia,
-    pub theta0: f64,
+    /// Pitch attitude Θ0 = γ0 + αTr [rad] (Eq. 4.2).
+    pub theta0: Angle,
     pub climb: Climb,
     pub d: crate::physics::lateral::LateralDerivatives,
 }
@@ -317,7 +327,7 @@ impl LateralInputs {
     /// State-space model — Eq. (4.50).
     pub fn model(&self) -> LinearModel {
         let d = self.dimensional();
-        let (ct, g0) = (self.theta0.cos(), self.climb);
+        let (ct, g0) = (self.theta0.cos, self.climb);
         LinearModel {
             a: [
                 [d.y_beta, d.y_p, d.y_r - 1.0, G0 / self.v0 * ct],
@@ -391,8 +401,7 @@ pub(crate) mod tests {
             s: 260.0,
             l_mu: 6.44,
             climb: Climb::new(0.0),
-            alpha_tr: 0.09,
-            thrust_angle: 0.0,
+            thrust_line: Angle::new(0.09),
             r_t: 1.5,
             thrust: 82_000.0,
             thrust_max: 380_000.0,
@@ -419,9 +428,8 @@ pub(crate) mod tests {
     #[test]
     fn limit_simplified_form_4_18() {
         let inp = LongitudinalInputs {
-            alpha_tr: 0.0,
+            thrust_line: Angle::new(0.0),
             climb: Climb::new(0.0),
-            thrust_angle: 0.0,
             r_t: 0.0,
             cl_q: 0.0,
             cm_alpha_dot: 0.0,
@@ -459,6 +467,29 @@ pub(crate) mod tests {
         assert_eq!(m.a[1][2], 1.0 + d.z_q);
     }
 
+    /// The addition theorems against the library's sine and cosine of the sum; adding zero
+    /// changes no bit (the shipped aircraft's thrust and axes angles).
+    #[test]
+    fn angle_sums_are_the_library_values() {
+        for k in -30..=30 {
+            for j in [-0.3, -0.02, 0.0, 0.05, 0.4] {
+                let (a, b) = (0.013 * f64::from(k), j);
+                let (sum, want) = (Angle::new(a).plus(Angle::new(b)), Angle::new(a + b));
+                assert_eq!(sum.rad, want.rad);
+                assert!(
+                    (sum.sin - want.sin).abs() <= 4.0 * f64::EPSILON,
+                    "{a} + {b}"
+                );
+                assert!(
+                    (sum.cos - want.cos).abs() <= 4.0 * f64::EPSILON,
+                    "{a} + {b}"
+                );
+            }
+            let a = Angle::new(0.013 * f64::from(k));
+            assert_eq!(a.plus(Angle::new(0.0)), a);
+        }
+    }
+
     #[test]
     fn inertia_rotation_keeps_the_trace_and_round_trips() {
         let i = LateralInertia {
@@ -466,9 +497,9 @@ pub(crate) mod tests {
             iz: 1.6e7,
             ixz: 3.0e5,
         };
-        let r = i.rotated(0.1);
+        let r = i.rotated(Angle::new(0.1));
         assert!((r.ix + r.iz - i.ix - i.iz).abs() < 1e-6);
-        let back = r.rotated(-0.1);
+        let back = r.rotated(Angle::new(-0.1));
         assert!(
             (back.ix - i.ix).abs() < 1e-6
                 && (back.iz - i.iz).abs() < 1e-6
@@ -485,13 +516,13 @@ pub(crate) mod tests {
                 iz: i.ix * s * s + i.iz * c * c + i.ixz * s2,
                 ixz: 0.5 * (i.ix - i.iz) * s2 + i.ixz * c2,
             };
-            let got = i.rotated(e);
+            let got = i.rotated(Angle::new(e));
             for (g, w) in [(got.ix, want.ix), (got.iz, want.iz), (got.ixz, want.ixz)] {
                 assert!((g - w).abs() <= 1e-15 * i.iz, "ε = {e}: {g} against {w}");
             }
         }
         // Into the principal axes, tan 2ε = 2 Ixz/(Ix − Iz): the product of inertia vanishes.
-        let principal = i.rotated(0.5 * (-2.0 * i.ixz / (i.ix - i.iz)).atan());
+        let principal = i.rotated(Angle::new(0.5 * (-2.0 * i.ixz / (i.ix - i.iz)).atan()));
         assert!(principal.ixz.abs() < 1e-9 * i.iz, "{principal:?}");
     }
 
@@ -548,7 +579,7 @@ pub(crate) mod tests {
                 iz: 1.6e7,
                 ixz: 0.0,
             },
-            theta0: 0.05,
+            theta0: Angle::new(0.05),
             climb: Climb::new(0.0),
             d,
         };

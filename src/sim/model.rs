@@ -185,11 +185,10 @@ impl Model {
             iz: ac.mass.izz,
             ixz: ac.mass.ixz,
         };
+        let to_body = crate::physics::dynamics::Angle::new(-(alpha_tr + iota));
         let body = match (ac.inertia_form, ac.inertia_axes) {
-            (InertiaForm::SmallAngle, _) => {
-                LateralInertia { ixz: 0.0, ..given }.rotated(-(alpha_tr + iota))
-            }
-            (InertiaForm::Stability, InertiaAxes::Stability) => given.rotated(-(alpha_tr + iota)),
+            (InertiaForm::SmallAngle, _) => LateralInertia { ixz: 0.0, ..given }.rotated(to_body),
+            (InertiaForm::Stability, InertiaAxes::Stability) => given.rotated(to_body),
             (InertiaForm::Stability, _) => given,
         };
         let polar = crate::analysis::drag_polar(ac);

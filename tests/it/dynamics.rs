@@ -82,7 +82,7 @@ fn body_and_stability_axes_give_the_same_poles() {
         iz: base_ac.mass.izz,
         ixz: base_ac.mass.ixz,
     };
-    let body_i = st.rotated(-eps);
+    let body_i = st.rotated(stabsweep::physics::dynamics::Angle::new(-eps));
     let ld = stabsweep::physics::lateral::LateralDerivatives {
         cy_beta: base["cy_beta"].as_f64().unwrap(),
         croll_beta: base["croll_beta"].as_f64().unwrap(),

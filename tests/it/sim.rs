@@ -87,7 +87,7 @@ fn analytical_at_trim(
     let cl_polar = m.aero.cl_alpha * t.alpha + m.aero.cl_eta * m.aero.eta_ref;
     let thrust = t.u[model::DELTA_T] * m.thrust_max(air.rho, air.speed);
     let mut basis = stabsweep::dynamic_analysis::Basis::of(a);
-    basis.alpha_tr = t.alpha;
+    basis.alpha_tr = stabsweep::physics::dynamics::Angle::new(t.alpha);
     basis.cl = c.cl;
     basis.cd = c.cd;
     basis.cd_alpha =
