@@ -348,6 +348,7 @@ pub fn getter(column: &str) -> Option<Getter> {
 
 // The tile keeps records as 8-byte words; a record needing more alignment would not fit.
 const _: () = assert!(std::mem::align_of::<Analysis>() <= std::mem::align_of::<u64>());
+const _: () = assert!(RecordTile::ROWS <= 64);
 
 /// Whole records of a few consecutive rows, copied byte for byte, from which the stored number
 /// columns are then gathered column by column.
@@ -366,7 +367,8 @@ pub struct RecordTile {
 }
 
 impl RecordTile {
-    /// Rows per tile: 64 records of about 3.5 KB, within L2.
+    /// Rows per tile: 64 records of about 3.5 KB, within L2; at most 64, the bits of the
+    /// validity word of [`RecordTile::gather`].
     pub const ROWS: usize = 64;
     const WORDS: usize = std::mem::size_of::<Analysis>().div_ceil(8);
 
@@ -418,11 +420,15 @@ impl RecordTile {
             nulls.append_n_non_nulls(rows);
             return;
         }
-        for (row, &present) in self.present.iter().enumerate() {
+        // The tile's validity as one word (a bit a row): appended at once, as a run when all
+        // are valid, where a bit a row cost a tenth of the gather's instructions.
+        let mut valid = 0u64;
+        values.extend(self.present.iter().enumerate().map(|(row, &present)| {
             let value = if present { read(row) } else { None };
-            values.push(value.unwrap_or(0.0));
-            nulls.append(value.is_some());
-        }
+            valid |= u64::from(value.is_some()) << row;
+            value.unwrap_or(0.0)
+        }));
+        nulls.append_word(valid, rows);
     }
 
     /// Empties the tile.
