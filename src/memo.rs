@@ -86,7 +86,8 @@ thread_local! {
 /// angle ι of an aircraft, added to each case's trim angle (a sine and cosine a case each).
 pub fn angle(rad: f64) -> Angle {
     let bits = rad.to_bits();
-    let slot = (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - 3)) as usize;
+    let slot =
+        (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - ANGLE_SLOTS.trailing_zeros())) as usize;
     ANGLES.with(|table| {
         let cell = &table[slot];
         match cell.get() {

@@ -376,9 +376,10 @@ fn phi_over_beta(a: &Mat4, lambda: C64) -> Option<f64> {
 /// [`phi_over_beta`] for a matrix of the form of Eq. (4.50), where L and N do not depend on Φ
 /// and Φ̇ not on β or Φ (a13 = a23 = a30 = a33 = 0): Cramer's rule of
 /// [`phi_over_beta_any`] without the products with those zeros, and with the real entries
-/// multiplied as reals. Each product left out is ±0 and each real's imaginary part a zero, so
-/// every other operation has the same operands: the same |Φ/β| bit for bit (at most a zero's
-/// sign differs on the way), in fewer than half the operations (0.3 % of a case).
+/// multiplied as reals. Each product left out is ±0 (the matrix is finite: its eigenvalues
+/// were found) and each real's imaginary part a zero, so every other operation has the same
+/// operands: the same |Φ/β| bit for bit (at most a zero's sign differs on the way), in fewer
+/// than half the operations (0.5 % of a case's instructions).
 fn phi_over_beta_lateral(a: &Mat4, lambda: C64) -> Option<f64> {
     let (a10, a12, a20, a21, a31, a32) = (a[1][0], a[1][2], a[2][0], a[2][1], a[3][1], a[3][2]);
     // The complex diagonal of M = A − λI in rows 1..3.
