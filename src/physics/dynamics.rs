@@ -53,8 +53,8 @@ impl LinearModel {
 
 /// An angle [rad] with its sine and cosine, taken once: the climb angle γ0, the same for every
 /// case of most studies, and the trim angle αTr, from which the thrust line's, the inertia
-/// axes' and the pitch attitude's angles follow by the addition theorems (a library call each
-/// when every model took its own: 1.3 % of a case's instructions).
+/// axes' and the pitch attitude's angles follow by the addition theorems (three library calls
+/// a case when each took its own: 0.4 % of a case's instructions).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Angle {
     pub rad: f64,
