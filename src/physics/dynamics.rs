@@ -235,8 +235,8 @@ impl LateralInertia {
     /// `angle` lower, e.g. body → stability by αTr + ι, cf. Eq. 4.44):
     /// Ix' = Ix c² + Iz s² − Ixz sin2ε, Iz' = Ix s² + Iz c² + Ixz sin2ε,
     /// Ixz' = ½(Ix − Iz) sin2ε + Ixz cos2ε (Etkin & Reid, 3rd ed., §4.7). The double angle's
-    /// sine and cosine from the single one's, sin2ε = 2 s c, cos2ε = (c − s)(c + s): two
-    /// library calls fewer a case (0.7 % of its instructions), within an ulp or two of theirs.
+    /// sine and cosine from the single one's, sin2ε = 2 s c, cos2ε = (c − s)(c + s): one
+    /// sine-and-cosine call fewer a case (0.7 % of its instructions), within an ulp or two.
     pub fn rotated(self, angle: Angle) -> Self {
         let (s, c) = (angle.sin, angle.cos);
         let (s2, c2) = (2.0 * s * c, (c - s) * (c + s));
