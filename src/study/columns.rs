@@ -462,6 +462,40 @@ impl Rows {
         axes: &[&AxisValue],
         analysis: Option<&Analysis>,
     ) {
+        let full = self.tile.push(analysis);
+        self.append(case_id, status, reason, axes, full);
+    }
+
+    /// The record of the next row, for the case's analysis to write into (it holds a stale
+    /// record); the row is then added by [`Rows::push_record`].
+    pub fn record(&mut self) -> &mut Analysis {
+        self.tile.next_record()
+    }
+
+    /// As [`Rows::push`], the case's results those written through [`Rows::record`] when
+    /// `ok` (else its outputs are null).
+    pub fn push_record(
+        &mut self,
+        case_id: u64,
+        status: &str,
+        reason: Option<&str>,
+        axes: &[&AxisValue],
+        ok: bool,
+    ) {
+        let full = self.tile.add(ok);
+        self.append(case_id, status, reason, axes, full);
+    }
+
+    /// The columns of the row just added to the tile other than the stored numbers; then, when
+    /// the tile is `full`, the stored numbers of its rows.
+    fn append(
+        &mut self,
+        case_id: u64,
+        status: &str,
+        reason: Option<&str>,
+        axes: &[&AxisValue],
+        full: bool,
+    ) {
         self.case_id.append_value(case_id);
         self.status.append_value(status);
         self.reason.append_option(reason);
@@ -473,10 +507,7 @@ impl Rows {
                 (AxisBuilder::Str(b), _) => b.append_null(),
             }
         }
-        if self.tile.push(analysis) {
-            self.gather();
-        }
-        match analysis {
+        match self.tile.last() {
             Some(a) => {
                 for (f, b) in &mut self.nums {
                     b.append_option(f.read(a));
@@ -507,6 +538,9 @@ impl Rows {
                     b.append_null();
                 }
             }
+        }
+        if full {
+            self.gather();
         }
     }
 

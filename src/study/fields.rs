@@ -42,22 +42,17 @@ impl StoredNum {
         })
     }
 
-    /// The field's value in the record whose bytes start at `record`.
-    ///
-    /// # Safety
-    /// `record` points to the bytes of a whole [`Analysis`] — the record itself or a byte copy
-    /// of it — aligned as an `Analysis`.
+    /// The field's value in `record`.
     #[inline]
-    unsafe fn read_at(self, record: *const u8) -> Option<f64> {
+    fn read(self, record: &Analysis) -> Option<f64> {
         // SAFETY: a `StoredNum` is made only by the constructors of `Num`, each called through
         // a macro (`stored!`, `element!`, `stored_mode!`) or `ComponentColumns::field` that
         // takes the offset (`offset_of!`) and the witness from one and the same field path, so
         // the witness makes the compiler check the field's type; an element of an array adds
         // its index, checked against the array's length, times the element's size. So the read
-        // is in bounds, aligned and of an initialised value of the type read (the caller
-        // vouches for the record).
+        // is in bounds, aligned and of an initialised value of the type read.
         unsafe {
-            let at = record.add(self.offset);
+            let at = (record as *const Analysis).cast::<u8>().add(self.offset);
             if self.optional {
                 at.cast::<Option<f64>>().read()
             } else {
@@ -123,8 +118,7 @@ impl Num {
     #[inline]
     pub fn read(&self, a: &Analysis) -> Option<f64> {
         match &self.0 {
-            // SAFETY: `a` is a whole record.
-            NumRepr::Stored(field) => unsafe { field.read_at((a as *const Analysis).cast()) },
+            NumRepr::Stored(field) => field.read(a),
             NumRepr::Computed(f) => f(a),
         }
     }
@@ -346,21 +340,25 @@ pub fn getter(column: &str) -> Option<Getter> {
         .or_else(|| mode(column))
 }
 
-// The tile keeps records as 8-byte words; a record needing more alignment would not fit.
-const _: () = assert!(std::mem::align_of::<Analysis>() <= std::mem::align_of::<u64>());
 const _: () = assert!(RecordTile::ROWS <= 64);
 
-/// Whole records of a few consecutive rows, copied byte for byte, from which the stored number
-/// columns are then gathered column by column.
+/// The records of a few consecutive rows, from which the stored number columns are then
+/// gathered column by column.
 ///
 /// A row with every column stores some 240 numbers into 240 builders, one store and one
 /// length update each, scattered over 240 buffers: 15 % of such a run (perf), bound by those
-/// instructions (prefetching the buffers changed nothing). Copying the record (one `memcpy`
-/// of a few KB) and then filling each column with a short loop over the tile's rows does the
-/// same with a fraction of the instructions; the tile stays in L2.
+/// instructions (prefetching the buffers changed nothing). Keeping the rows' records and then
+/// filling each column with a short loop over them does the same with a fraction of the
+/// instructions; the tile stays in L2.
+///
+/// The runner's analysis writes each case in place into the tile's next record
+/// ([`RecordTile::next_record`]): copying each record (3,400 bytes) into the tile was 2.2 % of
+/// a default-columns run's instructions.
 pub struct RecordTile {
-    words: Vec<std::mem::MaybeUninit<u64>>,
-    /// Per row: a record was copied (else the row's numbers are null).
+    /// `ROWS` records; the first `present.len()` are the tile's rows (those of absent rows,
+    /// and the rest, are stale and not read).
+    records: Vec<Analysis>,
+    /// Per row: the row has a record (else its numbers are null).
     present: Vec<bool>,
     /// Rows without a record.
     absent: usize,
@@ -370,36 +368,43 @@ impl RecordTile {
     /// Rows per tile: 64 records of about 3.5 KB, within L2; at most 64, the bits of the
     /// validity word of [`RecordTile::gather`].
     pub const ROWS: usize = 64;
-    const WORDS: usize = std::mem::size_of::<Analysis>().div_ceil(8);
 
     pub fn new() -> Self {
         RecordTile {
-            words: vec![std::mem::MaybeUninit::uninit(); Self::ROWS * Self::WORDS],
+            records: vec![Analysis::default(); Self::ROWS],
             present: Vec::with_capacity(Self::ROWS),
             absent: 0,
         }
     }
 
-    /// Adds a row (`None`: no analysis, its numbers are null); true when the tile is full.
-    pub fn push(&mut self, a: Option<&Analysis>) -> bool {
+    /// The record of the next row, to be written over (it holds a stale record).
+    pub fn next_record(&mut self) -> &mut Analysis {
         let row = self.present.len();
         assert!(row < Self::ROWS, "record tile full");
-        if let Some(a) = a {
-            let dst = self.words[row * Self::WORDS..].as_mut_ptr().cast::<u8>();
-            // SAFETY: `dst` has room for `WORDS` words (the slice is at least that long), which
-            // hold `size_of::<Analysis>()` bytes; the source is a whole record. The words are
-            // `MaybeUninit`, so copying the record's padding is allowed.
-            unsafe {
-                std::ptr::copy_nonoverlapping(
-                    (a as *const Analysis).cast::<u8>(),
-                    dst,
-                    std::mem::size_of::<Analysis>(),
-                );
-            }
-        }
-        self.present.push(a.is_some());
-        self.absent += usize::from(a.is_none());
+        &mut self.records[row]
+    }
+
+    /// Adds the next row: with the record written through [`RecordTile::next_record`] when
+    /// `present`, else with null numbers. True when the tile is full.
+    pub fn add(&mut self, present: bool) -> bool {
+        assert!(self.present.len() < Self::ROWS, "record tile full");
+        self.present.push(present);
+        self.absent += usize::from(!present);
         self.present.len() == Self::ROWS
+    }
+
+    /// Adds a row whose results are copied from `a` (`None`: null numbers).
+    pub fn push(&mut self, a: Option<&Analysis>) -> bool {
+        if let Some(a) = a {
+            self.next_record().clone_from(a);
+        }
+        self.add(a.is_some())
+    }
+
+    /// The record of the last row added, if it has one.
+    pub fn last(&self) -> Option<&Analysis> {
+        let row = self.present.len().checked_sub(1)?;
+        self.present[row].then(|| &self.records[row])
     }
 
     /// Appends column `field` of the tile's rows to `values` and `nulls`.
@@ -409,26 +414,28 @@ impl RecordTile {
         values: &mut Vec<f64>,
         nulls: &mut arrow_buffer::NullBufferBuilder,
     ) {
-        let base = self.words.as_ptr().cast::<u8>();
-        // SAFETY: a present row holds a whole record's bytes at `row * WORDS` words, 8-aligned,
-        // so aligned for `Analysis` (whose alignment is at most 8, checked above). Absent rows
-        // are not read.
-        let read = |row: usize| unsafe { field.read_at(base.add(row * Self::WORDS * 8)) };
-        let rows = self.present.len();
+        let records = &self.records[..self.present.len()];
         if self.absent == 0 && !field.optional {
-            values.extend((0..rows).map(|row| read(row).unwrap_or(0.0)));
-            nulls.append_n_non_nulls(rows);
+            values.extend(records.iter().map(|r| field.read(r).unwrap_or(0.0)));
+            nulls.append_n_non_nulls(records.len());
             return;
         }
         // The tile's validity as one word (a bit a row): appended at once, as a run when all
-        // are valid, where a bit a row cost a tenth of the gather's instructions.
+        // are valid, where a bit a row cost a tenth of the gather's instructions. Absent rows
+        // (stale records) are not read.
         let mut valid = 0u64;
-        values.extend(self.present.iter().enumerate().map(|(row, &present)| {
-            let value = if present { read(row) } else { None };
-            valid |= u64::from(value.is_some()) << row;
-            value.unwrap_or(0.0)
-        }));
-        nulls.append_word(valid, rows);
+        values.extend(
+            records
+                .iter()
+                .zip(&self.present)
+                .enumerate()
+                .map(|(row, (r, &present))| {
+                    let value = if present { field.read(r) } else { None };
+                    valid |= u64::from(value.is_some()) << row;
+                    value.unwrap_or(0.0)
+                }),
+        );
+        nulls.append_word(valid, records.len());
     }
 
     /// Empties the tile.

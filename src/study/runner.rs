@@ -216,9 +216,9 @@ fn planform_axes(study: &Study, base: &Aircraft) -> Vec<bool> {
         .collect()
 }
 
-/// What one worker keeps from case to case: the working copy of the aircraft, its planform,
-/// the axis indices of the current case (and of the one before) and the result record the
-/// analysis writes into.
+/// What one worker keeps from case to case: the working copy of the aircraft, its planform and
+/// the axis indices of the current case (and of the one before). The results are written into
+/// the collector's next record ([`Rows::record`]).
 struct CaseWorker {
     work: Aircraft,
     planform: crate::analysis::Planform,
@@ -229,7 +229,6 @@ struct CaseWorker {
     held: Option<u64>,
     /// [`planform_axes`].
     planform_axes: Vec<bool>,
-    record: Analysis,
 }
 
 impl CaseWorker {
@@ -242,20 +241,14 @@ impl CaseWorker {
             idx: vec![0; study.axes.len()],
             prev: vec![0; study.axes.len()],
             held: None,
-            record: Analysis::default(),
         }
     }
 
-    /// Evaluates case `case` as [`evaluate_with`] does; on success `self.record` holds its
-    /// results. The case after the one held has its indices counted on and only the inputs
-    /// that changed set ([`Study::advance`], [`Study::apply_changed`]): the same inputs; its
-    /// planform is compared again only if an axis of [`planform_axes`] changed.
-    fn evaluate(
-        &mut self,
-        study: &Study,
-        case: u64,
-        warnings: bool,
-    ) -> std::result::Result<(), Failure> {
+    /// Sets the inputs of case `case` as [`evaluate_with`] does, for [`CaseWorker::analyze`].
+    /// The case after the one held has its indices counted on and only the inputs that changed
+    /// set ([`Study::advance`], [`Study::apply_changed`]): the same inputs; its planform is
+    /// compared again only if an axis of [`planform_axes`] changed.
+    fn set_case(&mut self, study: &Study, case: u64) -> std::result::Result<(), Failure> {
         let (applied, planform_may_change) = match self.held.take() {
             Some(held) if held + 1 == case => {
                 self.prev.copy_from_slice(&self.idx);
@@ -277,7 +270,29 @@ impl CaseWorker {
         if planform_may_change {
             self.planform.update(&self.work);
         }
-        analyze_case(&self.work, &self.planform, warnings, &mut self.record)
+        Ok(())
+    }
+
+    /// Analyses the case set ([`CaseWorker::set_case`]) into `out`.
+    fn analyze(&self, warnings: bool, out: &mut Analysis) -> std::result::Result<(), Failure> {
+        analyze_case(&self.work, &self.planform, warnings, out)
+    }
+
+    /// Analyses case `case` into `rows`' next record ([`Rows::record`]) and adds its row,
+    /// its inputs set already (`set`: what [`CaseWorker::set_case`] returned); returns its
+    /// status.
+    fn collect<'s>(
+        &self,
+        study: &'s Study,
+        case: u64,
+        set: std::result::Result<(), Failure>,
+        warnings: bool,
+        rows: &mut Rows,
+        axis_values: &mut Vec<&'s AxisValue>,
+    ) -> &'static str {
+        let result = set.and_then(|()| self.analyze(warnings, rows.record()));
+        self.axis_values(study, axis_values);
+        push_case(rows, &self.work, case, &result, axis_values)
     }
 
     /// The axis values of the current case.
@@ -329,18 +344,19 @@ pub fn batch_rows(columns: usize) -> usize {
     (524_288 / columns.max(1)).clamp(2_048, 8_192)
 }
 
-/// Appends one evaluated case to `rows` with its status (and reason); returns the status.
+/// Appends one evaluated case to `rows` with its status (and reason), its results those
+/// written into `rows`' next record when `result` is `Ok`; returns the status.
 fn push_case(
     rows: &mut Rows,
     work: &Aircraft,
     case: u64,
-    result: &std::result::Result<&Analysis, Failure>,
+    result: &std::result::Result<(), Failure>,
     axis_values: &[&AxisValue],
 ) -> &'static str {
     match result {
-        Ok(a) => {
-            let (status, reason) = status_of(work, a);
-            rows.push(case, status, reason.as_deref(), axis_values, Some(a));
+        Ok(()) => {
+            let (status, reason) = status_of(work, rows.record());
+            rows.push_record(case, status, reason.as_deref(), axis_values, true);
             status
         }
         Err(failure) => {
@@ -348,7 +364,7 @@ fn push_case(
                 Failure::OutOfRange { .. } => "out_of_range",
                 Failure::Failed(_) => "error",
             };
-            rows.push(case, status, Some(&failure.to_string()), axis_values, None);
+            rows.push_record(case, status, Some(&failure.to_string()), axis_values, false);
             status
         }
     }
@@ -423,9 +439,8 @@ pub fn sample_cost(
         let mut failed = 0;
         let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
         for case in cases {
-            let result = w.evaluate(study, case, warnings).map(|()| &w.record);
-            w.axis_values(study, &mut axis_values);
-            let status = push_case(&mut rows, &w.work, case, &result, &axis_values);
+            let set = w.set_case(study, case);
+            let status = w.collect(study, case, set, warnings, &mut rows, &mut axis_values);
             failed += u64::from(status == "error" || status == "out_of_range");
             if rows.len() >= batch_rows(cols.len()) {
                 let batch = rows.finish().map_err(|e| Error::Domain(e.to_string()))?;
@@ -539,7 +554,7 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
     let study = sh.study;
     let first = chunk * study.chunk_size;
     let last = (first + study.chunk_size).min(study.case_count());
-    // One working copy, planform and result record for the chunk, written case by case.
+    // One working copy and planform for the chunk, written case by case.
     let mut w = CaseWorker::new(study, sh.base);
     let mut parts: BTreeMap<usize, Part> = BTreeMap::new();
     let mut counts = [0u64; STATUSES.len()];
@@ -548,7 +563,7 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
         if sh.stop.load(Ordering::Relaxed) {
             return Err(Error::Domain("interrupted".into()));
         }
-        let result = w.evaluate(study, case, sh.warnings).map(|()| &w.record);
+        let set = w.set_case(study, case);
         let key = study.partition_by.map_or(0, |p| w.idx[p]);
         let part = match parts.entry(key) {
             std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
@@ -569,8 +584,14 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
                 e.insert(Part::open(sh, dir, chunk)?)
             }
         };
-        w.axis_values(study, &mut axis_values);
-        let status = push_case(&mut part.rows, &w.work, case, &result, &axis_values);
+        let status = w.collect(
+            study,
+            case,
+            set,
+            sh.warnings,
+            &mut part.rows,
+            &mut axis_values,
+        );
         counts[STATUSES.iter().position(|s| *s == status).unwrap_or(4)] += 1;
         if part.rows.len() >= part.batch_rows {
             part.flush()?;
@@ -929,6 +950,78 @@ fn remove_outputs(out: &Path) -> Result<()> {
 mod tests {
     use super::*;
 
+    /// Rows collected by the runner's path (each case analysed in place into the collector's
+    /// next record, which holds a stale record of an earlier case) equal rows of fresh analyses
+    /// copied in, every column: over several record tiles and batches, with failed cases
+    /// (Mach ≥ 0.9: no record) between analysed ones.
+    #[test]
+    fn rows_analysed_in_place_equal_rows_of_fresh_analyses() {
+        let text = r#"
+[study]
+name = "t"
+aircraft = "aircraft/a300.toml"
+columns = "all"
+[fixed]
+"flight.altitude" = 9000.0
+[[axis]]
+path = "cg.x_over_mac"
+values = [0.1, 0.25, 0.4, 0.55]
+[[axis]]
+path = "flight.speed"
+values = [150.0, 280.0, 200.0, 120.0, 300.0, 230.0, 180.0, 100.0, 160.0, 210.0,
+          90.0, 290.0, 140.0, 250.0, 130.0, 170.0, 220.0, 110.0, 190.0, 240.0,
+          155.0, 285.0, 205.0, 125.0, 305.0, 235.0, 185.0, 105.0, 165.0, 215.0,
+          95.0, 295.0, 145.0, 255.0, 135.0, 175.0, 225.0, 115.0, 195.0, 245.0]
+"#;
+        let study = Study::parse(text, "t.toml").unwrap();
+        let base = crate::aircraft::a300_with(&study.fixed);
+        let cols = columns(&study).unwrap();
+        let schema = arrow_schema(&cols, HashMap::new());
+        let new_rows = || Rows::new(&cols, schema.clone(), study.axes.len(), None, 100).unwrap();
+        let (mut in_place, mut fresh) = (new_rows(), new_rows());
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let w = &mut CaseWorker::new(&study, &base);
+        let mut axis_values = Vec::new();
+        let mut failed = 0;
+        for case in 0..study.case_count() {
+            let set = w.set_case(&study, case);
+            let status = w.collect(&study, case, set, true, &mut in_place, &mut axis_values);
+            let mut idx = vec![0; study.axes.len()];
+            let result = evaluate(&study, &mut base.clone(), case, &mut idx);
+            let (status_fresh, reason) = match &result {
+                Ok(r) => status_of(&w.work, r),
+                Err(f) => ("out_of_range", Some(f.to_string())),
+            };
+            assert_eq!(status, status_fresh, "case {case}");
+            failed += usize::from(result.is_err());
+            fresh.push(
+                case,
+                status,
+                reason.as_deref(),
+                &axis_values,
+                result.as_ref().ok(),
+            );
+            if in_place.len() == 100 {
+                a.push(in_place.finish().unwrap());
+                b.push(fresh.finish().unwrap());
+            }
+        }
+        a.push(in_place.finish().unwrap());
+        b.push(fresh.finish().unwrap());
+        assert_eq!(failed, 4 * 6, "Mach ≥ 0.9 cases");
+        assert_eq!(a.iter().map(|b| b.num_rows()).sum::<usize>(), 160);
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            for (c, (u, v)) in x.columns().iter().zip(y.columns()).enumerate() {
+                assert_eq!(
+                    u.to_data(),
+                    v.to_data(),
+                    "batch {k}, column {}",
+                    cols[c].name
+                );
+            }
+        }
+    }
+
     /// Case after case, a worker gives what a fresh working copy and planform give, on a grid
     /// whose planform changes with one axis (sweep) and not with the others; `planform_axes`
     /// tells them apart.
@@ -952,13 +1045,15 @@ values = [120.0, 180.0, 220.0]
         let base = crate::aircraft::a300_with(&study.fixed);
         let mut w = CaseWorker::new(&study, &base);
         assert_eq!(w.planform_axes, vec![true, false, false]);
+        let mut record = Analysis::default();
         for case in 0..study.case_count() {
-            w.evaluate(&study, case, true).unwrap();
+            w.set_case(&study, case).unwrap();
+            w.analyze(true, &mut record).unwrap();
             let mut idx = vec![0; study.axes.len()];
             let fresh = evaluate(&study, &mut base.clone(), case, &mut idx).unwrap();
             // As JSON: the records hold NaN where a reason has no value.
             let json = |a: &Analysis| serde_json::to_string(a).unwrap();
-            assert_eq!(json(&w.record), json(&fresh), "case {case}");
+            assert_eq!(json(&record), json(&fresh), "case {case}");
         }
     }
 }
