@@ -1,5 +1,6 @@
 //! The writer of the results' part files: the parquet crate's Arrow writer for every column
-//! except the floats written with byte-stream split, whose pages are encoded here.
+//! except the floats written with byte-stream split and the small unsigned integers (the
+//! levels) written delta-coded, whose pages are encoded here.
 //!
 //! Why: the crate's byte-stream-split encoder copies the values into a buffer that grows by
 //! doubling, splits that buffer into its eight byte streams one byte at a time, and takes
@@ -19,8 +20,13 @@
 //! settings); a zero min or max is written −0 or +0 and marked inexact; a chunk of NaN alone
 //! has no min and max (the crate writes NaN for both, which the format advises against).
 //! Row groups by bytes or content-defined chunking leave every column to the crate.
+//!
+//! The level columns (`UInt8`, DELTA_BINARY_PACKED) follow the same pattern: the crate's delta
+//! encoder took about 60 instructions a value; here the values stay in the batches' buffers
+//! until their page is bit-packed, and the chunk statistics are min, max and null count as the
+//! crate writes them (the same test compares them).
 
-use arrow_array::{Array, Float64Array, RecordBatch};
+use arrow_array::{Array, Float64Array, RecordBatch, UInt8Array};
 use arrow_buffer::ScalarBuffer;
 use arrow_schema::{DataType, SchemaRef};
 use bytes::Bytes;
@@ -86,8 +92,8 @@ pub struct PartWriter<W: Write + Send> {
     file: SerializedFileWriter<BufWriter<W>>,
     factory: ArrowRowGroupWriterFactory,
     schema: SchemaRef,
-    /// Per Arrow field: its leaf is a float written here (with its descriptor), or `None`.
-    fast: Vec<Option<ColumnDescPtr>>,
+    /// Per Arrow field: its leaf is written here (with its descriptor and kind), or `None`.
+    fast: Vec<Option<(ColumnDescPtr, Kind)>>,
     zstd_level: i32,
     page_values: usize,
     max_group_rows: usize,
@@ -108,6 +114,15 @@ struct Group {
 enum Slot {
     Arrow(Box<ArrowColumnWriter>),
     Float(FloatChunk),
+    Small(SmallIntChunk),
+}
+
+/// The columns encoded here: floats (byte-stream split) and small unsigned integers (the
+/// levels, delta-coded).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind {
+    Float,
+    Small,
 }
 
 impl<W: Write + Send> PartWriter<W> {
@@ -119,8 +134,9 @@ impl<W: Write + Send> PartWriter<W> {
         };
         let page_values = (props.data_page_size_limit() / 8).max(1);
         let max_group_rows = props.max_row_group_row_count().unwrap_or(usize::MAX).max(1);
-        // A float column is encoded here when it is a plain, flat Float64 column written with
-        // byte-stream split, no dictionary and zstd, with chunk statistics.
+        // A column is encoded here when it is a flat Float64 column written with byte-stream
+        // split, or a flat UInt8 column written delta-coded, with no dictionary and zstd, with
+        // chunk statistics.
         let mut fast = Vec::with_capacity(schema.fields().len());
         let sink = BufWriter::with_capacity(SINK_BUFFER, sink);
         let writer = ArrowWriter::try_new(sink, schema.clone(), Some(props.clone()))?;
@@ -128,11 +144,18 @@ impl<W: Write + Send> PartWriter<W> {
         let descr = file.schema_descr();
         let flat = descr.num_columns() == schema.fields().len();
         for (i, field) in schema.fields().iter().enumerate() {
-            let here = flat.then(|| descr.column(i)).filter(|c| {
-                let path = c.path();
-                *field.data_type() == DataType::Float64
-                    && c.max_rep_level() == 0
-                    && props.encoding(path) == Some(Encoding::BYTE_STREAM_SPLIT)
+            let kind = match field.data_type() {
+                DataType::Float64 => Some((Kind::Float, Encoding::BYTE_STREAM_SPLIT)),
+                DataType::UInt8 => Some((Kind::Small, Encoding::DELTA_BINARY_PACKED)),
+                _ => None,
+            };
+            let here = flat
+                .then(|| descr.column(i))
+                .zip(kind)
+                .filter(|(c, (_, encoding))| {
+                    let path = c.path();
+                    c.max_rep_level() == 0
+                    && props.encoding(path) == Some(*encoding)
                     && !props.dictionary_enabled(path)
                     && props.compression(path) == props.compression(&ColumnPath::from(""))
                     && props.statistics_enabled(path)
@@ -142,8 +165,8 @@ impl<W: Write + Send> PartWriter<W> {
                     // Row groups by bytes and content-defined chunking are the crate's own.
                     && props.max_row_group_bytes().is_none()
                     && props.content_defined_chunking().is_none()
-            });
-            fast.push(here);
+                });
+            fast.push(here.map(|(c, (kind, _))| (c, kind)));
         }
         let compressor = zstd::bulk::Compressor::new(zstd_level.unwrap_or(1))
             .map_err(|e| ParquetError::External(Box::new(e)))?;
@@ -190,15 +213,17 @@ impl<W: Write + Send> PartWriter<W> {
             let fields = self.schema.fields().iter().zip(part.columns());
             for ((field, array), fast) in fields.zip(&self.fast) {
                 if fast.is_some() {
-                    let (Some(Slot::Float(f)), Some(values)) =
-                        (slots.next(), array.as_any().downcast_ref::<Float64Array>())
-                    else {
-                        return Err(ParquetError::General(format!(
-                            "column {} is not the float column it was declared",
-                            field.name()
-                        )));
-                    };
-                    f.push(values);
+                    let any = array.as_any();
+                    match (slots.next(), any.downcast_ref(), any.downcast_ref()) {
+                        (Some(Slot::Float(f)), Some(values), _) => f.push(values),
+                        (Some(Slot::Small(f)), _, Some(values)) => f.push(values),
+                        _ => {
+                            return Err(ParquetError::General(format!(
+                                "column {} is not of the type it was declared",
+                                field.name()
+                            )));
+                        }
+                    }
                     continue;
                 }
                 for leaf in compute_leaves(field, array)? {
@@ -213,11 +238,18 @@ impl<W: Write + Send> PartWriter<W> {
             }
             group.rows += n;
             offset += n;
+            let full = |staged: usize, pages: &Pages| {
+                staged >= self.page_values || pages.page_rows >= MAX_PAGE_ROWS
+            };
             for slot in &mut group.columns {
-                if let Slot::Float(f) = slot
-                    && (f.staged_values >= self.page_values || f.page_rows >= MAX_PAGE_ROWS)
-                {
-                    f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?;
+                match slot {
+                    Slot::Float(f) if full(f.values.staged_values, &f.pages) => {
+                        f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?
+                    }
+                    Slot::Small(f) if full(f.values.staged_values, &f.pages) => {
+                        f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?
+                    }
+                    _ => {}
                 }
             }
             if group.rows >= self.max_group_rows {
@@ -236,7 +268,12 @@ impl<W: Write + Send> PartWriter<W> {
                 .next()
                 .ok_or_else(|| ParquetError::General("fewer leaves than fields".into()))?;
             columns.push(match fast {
-                Some(descr) => Slot::Float(FloatChunk::new(descr.clone(), self.zstd_level)),
+                Some((descr, Kind::Float)) => {
+                    Slot::Float(FloatChunk::new(descr.clone(), self.zstd_level))
+                }
+                Some((descr, Kind::Small)) => {
+                    Slot::Small(SmallIntChunk::new(descr.clone(), self.zstd_level))
+                }
                 None => Slot::Arrow(Box::new(w)),
             });
         }
@@ -255,6 +292,11 @@ impl<W: Write + Send> PartWriter<W> {
             match slot {
                 Slot::Arrow(w) => (*w).close()?.append_to_row_group(&mut rg)?,
                 Slot::Float(mut f) => {
+                    f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?;
+                    let (bytes, close) = f.close()?;
+                    rg.append_column(&ChunkBytes(bytes), close)?;
+                }
+                Slot::Small(mut f) => {
                     f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?;
                     let (bytes, close) = f.close()?;
                     rg.append_column(&ChunkBytes(bytes), close)?;
@@ -290,15 +332,12 @@ impl<W: Write + Send> PartWriter<W> {
     }
 }
 
-/// One float column chunk: its pages so far, the values staged for the next page, and the
-/// chunk's statistics.
-struct FloatChunk {
+/// What a column chunk encoded here keeps besides its values: the definition-level runs of
+/// the page being filled, its pages so far and its counts.
+struct Pages {
     descr: ColumnDescPtr,
     zstd_level: i32,
     nullable: bool,
-    /// Non-null values of the page being filled: slices of the batches' own buffers (no copy).
-    staged: Vec<ScalarBuffer<f64>>,
-    staged_values: usize,
     /// Definition-level runs of that page: (length, defined).
     runs: Vec<(u32, bool)>,
     page_rows: usize,
@@ -306,31 +345,22 @@ struct FloatChunk {
     page_count: u32,
     rows: u64,
     nulls: u64,
-    nans: u64,
-    /// Smallest and largest value besides NaN (±∞ before the first).
-    min: f64,
-    max: f64,
     compressed: u64,
     uncompressed: u64,
 }
 
-impl FloatChunk {
-    fn new(descr: ColumnDescPtr, zstd_level: i32) -> FloatChunk {
-        FloatChunk {
+impl Pages {
+    fn new(descr: ColumnDescPtr, zstd_level: i32) -> Pages {
+        Pages {
             nullable: descr.max_def_level() > 0,
             descr,
             zstd_level,
-            staged: Vec::new(),
-            staged_values: 0,
             runs: Vec::new(),
             page_rows: 0,
             pages: TrackedWrite::new(Vec::new()),
             page_count: 0,
             rows: 0,
             nulls: 0,
-            nans: 0,
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
             compressed: 0,
             uncompressed: 0,
         }
@@ -346,6 +376,157 @@ impl FloatChunk {
         }
     }
 
+    /// Counts `rows` rows of an array with validity `nulls`; `stage(start, len)` takes each
+    /// run of non-null values.
+    fn push_rows(
+        &mut self,
+        rows: usize,
+        nulls: Option<&arrow_buffer::NullBuffer>,
+        mut stage: impl FnMut(usize, usize),
+    ) {
+        match nulls.filter(|n| n.null_count() > 0) {
+            None => {
+                stage(0, rows);
+                self.run(rows, true);
+            }
+            Some(nulls) => {
+                let mut at = 0;
+                for (start, end) in nulls.inner().set_slices() {
+                    self.run(start - at, false);
+                    stage(start, end - start);
+                    self.run(end - start, true);
+                    at = end;
+                }
+                self.run(rows - at, false);
+                self.nulls += nulls.null_count() as u64;
+            }
+        }
+        self.page_rows += rows;
+        self.rows += rows as u64;
+    }
+
+    /// The page's definition levels (version-1 page: a 4-byte length, then RLE runs) into
+    /// `levels`; nothing for a required column.
+    fn levels(&self, levels: &mut Vec<u8>) {
+        levels.clear();
+        if !self.nullable {
+            return;
+        }
+        levels.extend_from_slice(&[0; 4]);
+        for &(len, defined) in &self.runs {
+            // RLE run of the hybrid encoding, bit width 1: ULEB128(len << 1), one byte.
+            uleb128(levels, (len as u64) << 1);
+            levels.push(u8::from(defined));
+        }
+        let len = (levels.len() - 4) as u32;
+        levels[..4].copy_from_slice(&len.to_le_bytes());
+    }
+
+    /// Compresses `body` (levels and values) into a data page (version 1) of `encoding` and
+    /// starts the next page.
+    fn write_page(
+        &mut self,
+        zstd: &mut zstd::bulk::Compressor,
+        body: &[u8],
+        encoding: Encoding,
+    ) -> Result<()> {
+        let mut out = Vec::with_capacity(zstd::zstd_safe::compress_bound(body.len()));
+        zstd.compress_to_buffer(body, &mut out)
+            .map_err(|e| ParquetError::External(Box::new(e)))?;
+        let page = Page::DataPage {
+            buf: Bytes::from(out),
+            num_values: self.page_rows as u32,
+            encoding,
+            def_level_encoding: Encoding::RLE,
+            rep_level_encoding: Encoding::RLE,
+            statistics: None,
+        };
+        let spec = SerializedPageWriter::new(&mut self.pages)
+            .write_page(CompressedPage::new(page, body.len()))?;
+        self.compressed += spec.compressed_size as u64;
+        self.uncompressed += spec.uncompressed_size as u64;
+        self.page_count += 1;
+        self.runs.clear();
+        self.page_rows = 0;
+        Ok(())
+    }
+
+    /// The chunk's bytes and the metadata `append_column` needs: its pages of `encoding` and
+    /// its `statistics`.
+    fn close(
+        self,
+        encoding: Encoding,
+        statistics: Statistics,
+    ) -> Result<(Bytes, ColumnCloseResult)> {
+        let bytes = Bytes::from(self.pages.into_inner()?);
+        let mut encodings = vec![encoding];
+        if self.nullable {
+            encodings.push(Encoding::RLE);
+        }
+        let mut builder = ColumnChunkMetaData::builder(self.descr.clone())
+            .set_compression(Compression::ZSTD(parquet::basic::ZstdLevel::try_new(
+                self.zstd_level,
+            )?))
+            .set_encodings_mask(EncodingMask::new_from_encodings(encodings.iter()))
+            .set_total_compressed_size(self.compressed as i64)
+            .set_total_uncompressed_size(self.uncompressed as i64)
+            .set_num_values(self.rows as i64)
+            .set_data_page_offset(0)
+            .set_statistics(statistics);
+        if self.page_count > 0 {
+            builder = builder.set_page_encoding_stats(vec![PageEncodingStats {
+                page_type: PageType::DATA_PAGE,
+                encoding,
+                count: self.page_count as i32,
+            }]);
+        }
+        let metadata = builder.build()?;
+        Ok((
+            bytes.clone(),
+            ColumnCloseResult {
+                bytes_written: bytes.len() as u64,
+                rows_written: self.rows,
+                metadata,
+                bloom_filter: None,
+                column_index: None,
+                offset_index: None,
+            },
+        ))
+    }
+}
+
+/// ULEB128 of `x` appended to `out`.
+fn uleb128(out: &mut Vec<u8>, mut x: u64) {
+    loop {
+        let byte = (x & 0x7f) as u8;
+        x >>= 7;
+        if x == 0 {
+            out.push(byte);
+            return;
+        }
+        out.push(byte | 0x80);
+    }
+}
+
+/// One float column chunk: its pages so far, the values staged for the next page, and the
+/// chunk's statistics.
+struct FloatChunk {
+    pages: Pages,
+    values: FloatValues,
+}
+
+/// A float chunk's values staged for its next page, and its statistics.
+struct FloatValues {
+    /// Non-null values of the page being filled: slices of the batches' own buffers (no copy).
+    staged: Vec<ScalarBuffer<f64>>,
+    staged_values: usize,
+    nans: u64,
+    /// Smallest and largest value besides NaN (±∞ before the first).
+    min: f64,
+    max: f64,
+}
+
+impl FloatValues {
     /// Stages a slice of non-null values and takes their statistics.
     fn stage(&mut self, values: ScalarBuffer<f64>) {
         // Eight lanes of minimum, maximum and NaN count: vectorised. A comparison with NaN is
@@ -379,29 +560,28 @@ impl FloatChunk {
         self.staged_values += values.len();
         self.staged.push(values);
     }
+}
+
+impl FloatChunk {
+    fn new(descr: ColumnDescPtr, zstd_level: i32) -> FloatChunk {
+        FloatChunk {
+            pages: Pages::new(descr, zstd_level),
+            values: FloatValues {
+                staged: Vec::new(),
+                staged_values: 0,
+                nans: 0,
+                min: f64::INFINITY,
+                max: f64::NEG_INFINITY,
+            },
+        }
+    }
 
     fn push(&mut self, array: &Float64Array) {
-        let values = array.values();
-        let rows = values.len();
-        match array.nulls().filter(|n| n.null_count() > 0) {
-            None => {
-                self.stage(values.clone());
-                self.run(rows, true);
-            }
-            Some(nulls) => {
-                let mut at = 0;
-                for (start, end) in nulls.inner().set_slices() {
-                    self.run(start - at, false);
-                    self.stage(values.slice(start, end - start));
-                    self.run(end - start, true);
-                    at = end;
-                }
-                self.run(rows - at, false);
-                self.nulls += nulls.null_count() as u64;
-            }
-        }
-        self.page_rows += rows;
-        self.rows += rows as u64;
+        let (values, staged) = (array.values(), &mut self.values);
+        self.pages
+            .push_rows(values.len(), array.nulls(), |start, len| {
+                staged.stage(values.slice(start, len))
+            });
     }
 
     /// Encodes the staged values as one data page (version 1): RLE definition levels, the
@@ -412,34 +592,16 @@ impl FloatChunk {
         body: &mut Vec<u8>,
         levels: &mut Vec<u8>,
     ) -> Result<()> {
-        if self.page_rows == 0 {
+        if self.pages.page_rows == 0 {
             return Ok(());
         }
         // The definition levels are encoded into `levels` and copied to the front of `body`,
         // whose length is kept from page to page: the streams write over its old bytes, so it
         // is zeroed only where it grows (cleared and resized, it had every page's half
         // megabyte set to zero first: 1.6 % of a default-columns run's instructions).
-        levels.clear();
-        if self.nullable {
-            levels.extend_from_slice(&[0; 4]);
-            for &(len, defined) in &self.runs {
-                // RLE run of the hybrid encoding, bit width 1: ULEB128(len << 1), one byte.
-                let mut header = (len as u64) << 1;
-                loop {
-                    let byte = (header & 0x7f) as u8;
-                    header >>= 7;
-                    if header == 0 {
-                        levels.push(byte);
-                        break;
-                    }
-                    levels.push(byte | 0x80);
-                }
-                levels.push(u8::from(defined));
-            }
-            let len = (levels.len() - 4) as u32;
-            levels[..4].copy_from_slice(&len.to_le_bytes());
-        }
-        let (n, start) = (self.staged_values, levels.len());
+        self.pages.levels(levels);
+        let v = &mut self.values;
+        let (n, start) = (v.staged_values, levels.len());
         let need = start + 8 * n;
         if body.len() < need {
             body.resize(need, 0);
@@ -448,91 +610,202 @@ impl FloatChunk {
         }
         body[..start].copy_from_slice(levels);
         let mut at = 0;
-        for values in &self.staged {
+        for values in &v.staged {
             split_streams(values, &mut body[start..], n, at);
             at += values.len();
         }
-        let mut out = Vec::with_capacity(zstd::zstd_safe::compress_bound(body.len()));
-        zstd.compress_to_buffer(body.as_slice(), &mut out)
-            .map_err(|e| ParquetError::External(Box::new(e)))?;
-        let page = Page::DataPage {
-            buf: Bytes::from(out),
-            num_values: self.page_rows as u32,
-            encoding: Encoding::BYTE_STREAM_SPLIT,
-            def_level_encoding: Encoding::RLE,
-            rep_level_encoding: Encoding::RLE,
-            statistics: None,
-        };
-        let spec = SerializedPageWriter::new(&mut self.pages)
-            .write_page(CompressedPage::new(page, body.len()))?;
-        self.compressed += spec.compressed_size as u64;
-        self.uncompressed += spec.uncompressed_size as u64;
-        self.page_count += 1;
-        self.staged.clear();
-        self.staged_values = 0;
-        self.runs.clear();
-        self.page_rows = 0;
+        self.pages
+            .write_page(zstd, body, Encoding::BYTE_STREAM_SPLIT)?;
+        v.staged.clear();
+        v.staged_values = 0;
         Ok(())
     }
 
     /// The chunk's bytes and the metadata `append_column` needs.
     fn close(self) -> Result<(Bytes, ColumnCloseResult)> {
-        let bytes = Bytes::from(self.pages.into_inner()?);
-        let mut encodings = vec![Encoding::BYTE_STREAM_SPLIT];
-        if self.nullable {
-            encodings.push(Encoding::RLE);
-        }
-        let values = self.rows - self.nulls;
+        let (p, v) = (&self.pages, &self.values);
+        let values = p.rows - p.nulls;
         // Min and max of the values besides NaN. `f64::min`/`max` do not order −0 and +0, so
         // a zero extreme is written as −0 (min) or +0 (max) and marked inexact: a valid bound
         // under the IEEE 754 total order the crate declares for floats, not a claimed value.
-        let zero_min = self.min == 0.0;
-        let zero_max = self.max == 0.0;
-        let (min, max) = if values > self.nans {
+        let zero_min = v.min == 0.0;
+        let zero_max = v.max == 0.0;
+        let (min, max) = if values > v.nans {
             let zero_signed = |x: f64, zero: f64| if x == 0.0 { zero } else { x };
             (
-                Some(zero_signed(self.min, -0.0)),
-                Some(zero_signed(self.max, 0.0)),
+                Some(zero_signed(v.min, -0.0)),
+                Some(zero_signed(v.max, 0.0)),
             )
         } else {
             (None, None)
         };
         let statistics: Statistics =
-            ValueStatistics::<f64>::new(min, max, None, Some(self.nulls), false)
-                .with_nan_count((values > 0).then_some(self.nans))
-                .with_backwards_compatible_min_max(self.descr.sort_order().is_signed())
+            ValueStatistics::<f64>::new(min, max, None, Some(p.nulls), false)
+                .with_nan_count((values > 0).then_some(v.nans))
+                .with_backwards_compatible_min_max(p.descr.sort_order().is_signed())
                 .with_min_is_exact(!zero_min)
                 .with_max_is_exact(!zero_max)
                 .into();
-        let mut builder = ColumnChunkMetaData::builder(self.descr.clone())
-            .set_compression(Compression::ZSTD(parquet::basic::ZstdLevel::try_new(
-                self.zstd_level,
-            )?))
-            .set_encodings_mask(EncodingMask::new_from_encodings(encodings.iter()))
-            .set_total_compressed_size(self.compressed as i64)
-            .set_total_uncompressed_size(self.uncompressed as i64)
-            .set_num_values(self.rows as i64)
-            .set_data_page_offset(0)
-            .set_statistics(statistics);
-        if self.page_count > 0 {
-            builder = builder.set_page_encoding_stats(vec![PageEncodingStats {
-                page_type: PageType::DATA_PAGE,
-                encoding: Encoding::BYTE_STREAM_SPLIT,
-                count: self.page_count as i32,
-            }]);
-        }
-        let metadata = builder.build()?;
-        Ok((
-            bytes.clone(),
-            ColumnCloseResult {
-                bytes_written: bytes.len() as u64,
-                rows_written: self.rows,
-                metadata,
-                bloom_filter: None,
-                column_index: None,
-                offset_index: None,
+        self.pages.close(Encoding::BYTE_STREAM_SPLIT, statistics)
+    }
+}
+
+/// One column chunk of small unsigned integers (the handling-quality levels, 1–4): pages of
+/// DELTA_BINARY_PACKED values, zstd, chunk statistics.
+///
+/// The crate's delta encoder took about 60 instructions a value (2.6 % of a default-columns
+/// run for the six level columns and `case_id`). Here the values are bit-packed from the
+/// batches' own buffers when the page is encoded; the deltas of levels are a few bits wide.
+struct SmallIntChunk {
+    pages: Pages,
+    values: SmallValues,
+}
+
+/// A small-integer chunk's values staged for its next page, and its statistics.
+struct SmallValues {
+    /// Non-null values of the page being filled: slices of the batches' own buffers.
+    staged: Vec<ScalarBuffer<u8>>,
+    staged_values: usize,
+    /// Smallest and largest value (`u8::MAX` and 0 before the first).
+    min: u8,
+    max: u8,
+}
+
+impl SmallIntChunk {
+    fn new(descr: ColumnDescPtr, zstd_level: i32) -> SmallIntChunk {
+        SmallIntChunk {
+            pages: Pages::new(descr, zstd_level),
+            values: SmallValues {
+                staged: Vec::new(),
+                staged_values: 0,
+                min: u8::MAX,
+                max: 0,
             },
-        ))
+        }
+    }
+
+    fn push(&mut self, array: &UInt8Array) {
+        let (values, v) = (array.values(), &mut self.values);
+        self.pages
+            .push_rows(values.len(), array.nulls(), |start, len| {
+                let slice = values.slice(start, len);
+                for &x in slice.iter() {
+                    v.min = v.min.min(x);
+                    v.max = v.max.max(x);
+                }
+                v.staged_values += len;
+                v.staged.push(slice);
+            });
+    }
+
+    /// Encodes the staged values as one data page (version 1): RLE definition levels, the
+    /// values delta-coded, zstd.
+    fn flush_page(
+        &mut self,
+        zstd: &mut zstd::bulk::Compressor,
+        body: &mut Vec<u8>,
+        levels: &mut Vec<u8>,
+    ) -> Result<()> {
+        if self.pages.page_rows == 0 {
+            return Ok(());
+        }
+        self.pages.levels(levels);
+        body.clear();
+        body.extend_from_slice(levels);
+        let v = &mut self.values;
+        let values = v
+            .staged
+            .iter()
+            .flat_map(|s| s.iter().map(|&x| i64::from(x)));
+        delta_binary_packed(values, v.staged_values, body);
+        self.pages
+            .write_page(zstd, body, Encoding::DELTA_BINARY_PACKED)?;
+        v.staged.clear();
+        v.staged_values = 0;
+        Ok(())
+    }
+
+    /// The chunk's bytes and the metadata `append_column` needs.
+    fn close(self) -> Result<(Bytes, ColumnCloseResult)> {
+        let (p, v) = (&self.pages, &self.values);
+        let (min, max) = if p.rows > p.nulls {
+            (Some(i32::from(v.min)), Some(i32::from(v.max)))
+        } else {
+            (None, None)
+        };
+        let statistics: Statistics =
+            ValueStatistics::<i32>::new(min, max, None, Some(p.nulls), false)
+                .with_backwards_compatible_min_max(p.descr.sort_order().is_signed())
+                .into();
+        self.pages.close(Encoding::DELTA_BINARY_PACKED, statistics)
+    }
+}
+
+/// Values per block and miniblocks per block of [`delta_binary_packed`], as the crate writes.
+const DELTA_BLOCK: usize = 128;
+const DELTA_MINIBLOCKS: usize = 4;
+
+/// The `n` values of `values` in Parquet's DELTA_BINARY_PACKED encoding, appended to `out`:
+/// a header (block size, miniblocks per block, count, first value), then per block of 128
+/// deltas its smallest delta and four miniblocks of 32 deltas, each bit-packed (LSB first) at
+/// the width of its largest delta above that smallest one. Miniblocks past the last delta
+/// have width 0 and no bytes; the last miniblock with deltas is padded to 32.
+fn delta_binary_packed(mut values: impl Iterator<Item = i64>, n: usize, out: &mut Vec<u8>) {
+    let zigzag = |x: i64| ((x << 1) ^ (x >> 63)) as u64;
+    uleb128(out, DELTA_BLOCK as u64);
+    uleb128(out, DELTA_MINIBLOCKS as u64);
+    uleb128(out, n as u64);
+    let Some(first) = values.next() else {
+        uleb128(out, 0);
+        return;
+    };
+    uleb128(out, zigzag(first));
+    let mut previous = first;
+    let mut block = [0i64; DELTA_BLOCK];
+    let mut left = n - 1;
+    while left > 0 {
+        let len = left.min(DELTA_BLOCK);
+        let mut min = i64::MAX;
+        for d in &mut block[..len] {
+            let x = values.next().expect("n values");
+            *d = x - previous;
+            previous = x;
+            min = min.min(*d);
+        }
+        left -= len;
+        uleb128(out, zigzag(min));
+        const MINI: usize = DELTA_BLOCK / DELTA_MINIBLOCKS;
+        let mut widths = [0u8; DELTA_MINIBLOCKS];
+        for (m, w) in widths.iter_mut().enumerate() {
+            let part = &block[(m * MINI).min(len)..((m + 1) * MINI).min(len)];
+            let top = part.iter().fold(0u64, |acc, d| acc | (d - min) as u64);
+            *w = (64 - top.leading_zeros()) as u8;
+        }
+        out.extend_from_slice(&widths);
+        for (m, &w) in widths.iter().enumerate() {
+            let from = m * MINI;
+            if from >= len {
+                break;
+            }
+            // 32 deltas of `w` bits: 4·w bytes, the padding deltas zero.
+            let (mut acc, mut bits) = (0u128, 0u32);
+            let mut put = |d: u64| {
+                acc |= u128::from(d) << bits;
+                bits += u32::from(w);
+                while bits >= 8 {
+                    out.push(acc as u8);
+                    acc >>= 8;
+                    bits -= 8;
+                }
+            };
+            let end = (from + MINI).min(len);
+            for &d in &block[from..end] {
+                put((d - min) as u64);
+            }
+            for _ in end..from + MINI {
+                put(0);
+            }
+        }
     }
 }
 
@@ -679,6 +952,17 @@ mod tests {
             Arc::new(UInt8Array::from_iter_values(
                 (0..rows).map(|i| (i % 4) as u8),
             )),
+            // Runs of levels 1–4 with nulls between, and a few wide jumps (0 to 255).
+            Arc::new(UInt8Array::from_iter((0..rows).map(|i| {
+                let r = next();
+                match r % 50 {
+                    0..=4 => None,
+                    5 => Some(255),
+                    6 => Some(0),
+                    _ => Some(1 + ((i / 37) % 4) as u8),
+                }
+            }))),
+            Arc::new(UInt8Array::from_iter(vec![None; rows])),
         ];
         RecordBatch::try_new(schema(), columns).unwrap()
     }
@@ -695,6 +979,8 @@ mod tests {
             f("zero_max", DataType::Float64, false),
             f("text", DataType::Utf8, true),
             f("level", DataType::UInt8, false),
+            f("level_runs", DataType::UInt8, true),
+            f("level_none", DataType::UInt8, true),
         ]))
     }
 
@@ -710,6 +996,12 @@ mod tests {
             let p = ColumnPath::from(name);
             b = b
                 .set_column_encoding(p.clone(), Encoding::BYTE_STREAM_SPLIT)
+                .set_column_dictionary_enabled(p, false);
+        }
+        for name in ["level", "level_runs", "level_none"] {
+            let p = ColumnPath::from(name);
+            b = b
+                .set_column_encoding(p.clone(), Encoding::DELTA_BINARY_PACKED)
                 .set_column_dictionary_enabled(p, false);
         }
         b.build()
@@ -743,7 +1035,7 @@ mod tests {
             if let Some(level) = float_level {
                 ours = ours.with_float_zstd_level(level).unwrap();
             }
-            assert_eq!(ours.fast.iter().filter(|f| f.is_some()).count(), 7);
+            assert_eq!(ours.fast.iter().filter(|f| f.is_some()).count(), 10);
             for b in &batches {
                 theirs.write(b).unwrap();
                 ours.write(b).unwrap();
@@ -790,9 +1082,12 @@ mod tests {
                         }
                         (t, o) => assert_eq!(t, o, "{name}"),
                     }
-                    if name != "text" && name != "level" {
-                        assert!(oc.encodings().any(|e| e == Encoding::BYTE_STREAM_SPLIT));
-                    }
+                    let encoding = match name.as_str() {
+                        "text" => continue,
+                        n if n.starts_with("level") => Encoding::DELTA_BINARY_PACKED,
+                        _ => Encoding::BYTE_STREAM_SPLIT,
+                    };
+                    assert!(oc.encodings().any(|e| e == encoding), "{name}");
                 }
             }
         }
@@ -803,7 +1098,7 @@ mod tests {
     #[test]
     fn zero_extremes_are_marked_inexact() {
         let w = PartWriter::try_new(Vec::new(), schema(), props(1 << 20, 1 << 20)).unwrap();
-        let descr = w.fast[6].clone().expect("zero_max is encoded here");
+        let (descr, _) = w.fast[6].clone().expect("zero_max is encoded here");
         let chunk = |values: Vec<f64>| {
             let mut f = FloatChunk::new(descr.clone(), 1);
             f.push(&Float64Array::from(values));
