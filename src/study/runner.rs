@@ -683,7 +683,8 @@ pub fn writer_props(
             // 0.6 % of a default-columns run's instructions, files 0.05 % larger). Written
             // plain they took 1.2 % fewer instructions still, but the crate's plain encoder
             // holds a row group's values per column: 8 MiB more peak RSS at 1 M cases
-            // (eleventh session, 83 against 75 MiB).
+            // (eleventh session, 83 against 75 MiB). Their pages are encoded by the part
+            // writer itself (`part_writer::SmallIntChunk`), not by the crate.
             arrow_schema::DataType::UInt8 => Encoding::DELTA_BINARY_PACKED,
             arrow_schema::DataType::Float64 => Encoding::BYTE_STREAM_SPLIT,
             _ => continue,
