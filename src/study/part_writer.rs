@@ -243,10 +243,10 @@ impl<W: Write + Send> PartWriter<W> {
             };
             for slot in &mut group.columns {
                 match slot {
-                    Slot::Float(f) if full(f.values.staged_values, &f.pages) => {
+                    Slot::Float(f) if full(f.values.staged(), &f.pages) => {
                         f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?
                     }
-                    Slot::Small(f) if full(f.values.staged_values, &f.pages) => {
+                    Slot::Small(f) if full(f.values.staged(), &f.pages) => {
                         f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?
                     }
                     _ => {}
@@ -508,12 +508,52 @@ fn uleb128(out: &mut Vec<u8>, mut x: u64) {
     }
 }
 
-/// One float column chunk: its pages so far, the values staged for the next page, and the
-/// chunk's statistics.
-struct FloatChunk {
-    pages: Pages,
-    values: FloatValues,
+/// The values of a column chunk encoded here: staged for its next page, encoded into it, and
+/// summed up in the chunk's statistics.
+trait PageValues {
+    /// The encoding of the values in a page.
+    const ENCODING: Encoding;
+    /// Values staged for the next page.
+    fn staged(&self) -> usize;
+    /// Sets `body` to the page's definition levels `levels` and the staged values, encoded;
+    /// empties the stage.
+    fn encode(&mut self, levels: &[u8], body: &mut Vec<u8>);
+    /// The chunk's statistics (its counts in `pages`).
+    fn statistics(&self, pages: &Pages) -> Statistics;
 }
+
+/// One column chunk encoded here: its pages so far and its values.
+struct Chunk<V> {
+    pages: Pages,
+    values: V,
+}
+
+impl<V: PageValues> Chunk<V> {
+    /// Encodes the staged values as one data page (version 1): RLE definition levels, the
+    /// values, zstd.
+    fn flush_page(
+        &mut self,
+        zstd: &mut zstd::bulk::Compressor,
+        body: &mut Vec<u8>,
+        levels: &mut Vec<u8>,
+    ) -> Result<()> {
+        if self.pages.page_rows == 0 {
+            return Ok(());
+        }
+        self.pages.levels(levels);
+        self.values.encode(levels, body);
+        self.pages.write_page(zstd, body, V::ENCODING)
+    }
+
+    /// The chunk's bytes and the metadata `append_column` needs.
+    fn close(self) -> Result<(Bytes, ColumnCloseResult)> {
+        let statistics = self.values.statistics(&self.pages);
+        self.pages.close(V::ENCODING, statistics)
+    }
+}
+
+/// One float column chunk: byte-stream split pages, zstd, chunk statistics.
+type FloatChunk = Chunk<FloatValues>;
 
 /// A float chunk's values staged for its next page, and its statistics.
 struct FloatValues {
@@ -583,25 +623,22 @@ impl FloatChunk {
                 staged.stage(values.slice(start, len))
             });
     }
+}
 
-    /// Encodes the staged values as one data page (version 1): RLE definition levels, the
-    /// values' byte streams, zstd.
-    fn flush_page(
-        &mut self,
-        zstd: &mut zstd::bulk::Compressor,
-        body: &mut Vec<u8>,
-        levels: &mut Vec<u8>,
-    ) -> Result<()> {
-        if self.pages.page_rows == 0 {
-            return Ok(());
-        }
-        // The definition levels are encoded into `levels` and copied to the front of `body`,
-        // whose length is kept from page to page: the streams write over its old bytes, so it
-        // is zeroed only where it grows (cleared and resized, it had every page's half
-        // megabyte set to zero first: 1.6 % of a default-columns run's instructions).
-        self.pages.levels(levels);
-        let v = &mut self.values;
-        let (n, start) = (v.staged_values, levels.len());
+impl PageValues for FloatValues {
+    const ENCODING: Encoding = Encoding::BYTE_STREAM_SPLIT;
+
+    fn staged(&self) -> usize {
+        self.staged_values
+    }
+
+    /// The values' eight byte streams after the levels.
+    fn encode(&mut self, levels: &[u8], body: &mut Vec<u8>) {
+        // The definition levels are copied to the front of `body`, whose length is kept from
+        // page to page: the streams write over its old bytes, so it is zeroed only where it
+        // grows (cleared and resized, it had every page's half megabyte set to zero first:
+        // 1.6 % of a default-columns run's instructions).
+        let (n, start) = (self.staged_values, levels.len());
         let need = start + 8 * n;
         if body.len() < need {
             body.resize(need, 0);
@@ -610,43 +647,36 @@ impl FloatChunk {
         }
         body[..start].copy_from_slice(levels);
         let mut at = 0;
-        for values in &v.staged {
+        for values in &self.staged {
             split_streams(values, &mut body[start..], n, at);
             at += values.len();
         }
-        self.pages
-            .write_page(zstd, body, Encoding::BYTE_STREAM_SPLIT)?;
-        v.staged.clear();
-        v.staged_values = 0;
-        Ok(())
+        self.staged.clear();
+        self.staged_values = 0;
     }
 
-    /// The chunk's bytes and the metadata `append_column` needs.
-    fn close(self) -> Result<(Bytes, ColumnCloseResult)> {
-        let (p, v) = (&self.pages, &self.values);
+    fn statistics(&self, p: &Pages) -> Statistics {
         let values = p.rows - p.nulls;
         // Min and max of the values besides NaN. `f64::min`/`max` do not order −0 and +0, so
         // a zero extreme is written as −0 (min) or +0 (max) and marked inexact: a valid bound
         // under the IEEE 754 total order the crate declares for floats, not a claimed value.
-        let zero_min = v.min == 0.0;
-        let zero_max = v.max == 0.0;
-        let (min, max) = if values > v.nans {
+        let zero_min = self.min == 0.0;
+        let zero_max = self.max == 0.0;
+        let (min, max) = if values > self.nans {
             let zero_signed = |x: f64, zero: f64| if x == 0.0 { zero } else { x };
             (
-                Some(zero_signed(v.min, -0.0)),
-                Some(zero_signed(v.max, 0.0)),
+                Some(zero_signed(self.min, -0.0)),
+                Some(zero_signed(self.max, 0.0)),
             )
         } else {
             (None, None)
         };
-        let statistics: Statistics =
-            ValueStatistics::<f64>::new(min, max, None, Some(p.nulls), false)
-                .with_nan_count((values > 0).then_some(v.nans))
-                .with_backwards_compatible_min_max(p.descr.sort_order().is_signed())
-                .with_min_is_exact(!zero_min)
-                .with_max_is_exact(!zero_max)
-                .into();
-        self.pages.close(Encoding::BYTE_STREAM_SPLIT, statistics)
+        ValueStatistics::<f64>::new(min, max, None, Some(p.nulls), false)
+            .with_nan_count((values > 0).then_some(self.nans))
+            .with_backwards_compatible_min_max(p.descr.sort_order().is_signed())
+            .with_min_is_exact(!zero_min)
+            .with_max_is_exact(!zero_max)
+            .into()
     }
 }
 
@@ -656,10 +686,7 @@ impl FloatChunk {
 /// The crate's delta encoder took about 60 instructions a value (2.6 % of a default-columns
 /// run for the six level columns and `case_id`). Here the values are bit-packed from the
 /// batches' own buffers when the page is encoded; the deltas of levels are a few bits wide.
-struct SmallIntChunk {
-    pages: Pages,
-    values: SmallValues,
-}
+type SmallIntChunk = Chunk<SmallValues>;
 
 /// A small-integer chunk's values staged for its next page, and its statistics.
 struct SmallValues {
@@ -697,47 +724,37 @@ impl SmallIntChunk {
                 v.staged.push(slice);
             });
     }
+}
 
-    /// Encodes the staged values as one data page (version 1): RLE definition levels, the
-    /// values delta-coded, zstd.
-    fn flush_page(
-        &mut self,
-        zstd: &mut zstd::bulk::Compressor,
-        body: &mut Vec<u8>,
-        levels: &mut Vec<u8>,
-    ) -> Result<()> {
-        if self.pages.page_rows == 0 {
-            return Ok(());
-        }
-        self.pages.levels(levels);
+impl PageValues for SmallValues {
+    const ENCODING: Encoding = Encoding::DELTA_BINARY_PACKED;
+
+    fn staged(&self) -> usize {
+        self.staged_values
+    }
+
+    /// The values delta-coded after the levels.
+    fn encode(&mut self, levels: &[u8], body: &mut Vec<u8>) {
         body.clear();
         body.extend_from_slice(levels);
-        let v = &mut self.values;
-        let values = v
+        let values = self
             .staged
             .iter()
             .flat_map(|s| s.iter().map(|&x| i64::from(x)));
-        delta_binary_packed(values, v.staged_values, body);
-        self.pages
-            .write_page(zstd, body, Encoding::DELTA_BINARY_PACKED)?;
-        v.staged.clear();
-        v.staged_values = 0;
-        Ok(())
+        delta_binary_packed(values, self.staged_values, body);
+        self.staged.clear();
+        self.staged_values = 0;
     }
 
-    /// The chunk's bytes and the metadata `append_column` needs.
-    fn close(self) -> Result<(Bytes, ColumnCloseResult)> {
-        let (p, v) = (&self.pages, &self.values);
+    fn statistics(&self, p: &Pages) -> Statistics {
         let (min, max) = if p.rows > p.nulls {
-            (Some(i32::from(v.min)), Some(i32::from(v.max)))
+            (Some(i32::from(self.min)), Some(i32::from(self.max)))
         } else {
             (None, None)
         };
-        let statistics: Statistics =
-            ValueStatistics::<i32>::new(min, max, None, Some(p.nulls), false)
-                .with_backwards_compatible_min_max(p.descr.sort_order().is_signed())
-                .into();
-        self.pages.close(Encoding::DELTA_BINARY_PACKED, statistics)
+        ValueStatistics::<i32>::new(min, max, None, Some(p.nulls), false)
+            .with_backwards_compatible_min_max(p.descr.sort_order().is_signed())
+            .into()
     }
 }
 
