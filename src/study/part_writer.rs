@@ -238,18 +238,13 @@ impl<W: Write + Send> PartWriter<W> {
             }
             group.rows += n;
             offset += n;
-            let full = |staged: usize, pages: &Pages| {
-                staged >= self.page_values || pages.page_rows >= MAX_PAGE_ROWS
-            };
+            let (zstd, body, levels) = (&mut self.compressor, &mut self.body, &mut self.levels);
+            let page_values = self.page_values;
             for slot in &mut group.columns {
                 match slot {
-                    Slot::Float(f) if full(f.values.staged(), &f.pages) => {
-                        f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?
-                    }
-                    Slot::Small(f) if full(f.values.staged(), &f.pages) => {
-                        f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?
-                    }
-                    _ => {}
+                    Slot::Arrow(_) => {}
+                    Slot::Float(f) => f.flush_full_page(page_values, zstd, body, levels)?,
+                    Slot::Small(f) => f.flush_full_page(page_values, zstd, body, levels)?,
                 }
             }
             if group.rows >= self.max_group_rows {
@@ -288,20 +283,17 @@ impl<W: Write + Send> PartWriter<W> {
             return Ok(());
         };
         let mut rg = self.file.next_row_group()?;
+        let (zstd, body, levels) = (&mut self.compressor, &mut self.body, &mut self.levels);
         for slot in group.columns {
-            match slot {
-                Slot::Arrow(w) => (*w).close()?.append_to_row_group(&mut rg)?,
-                Slot::Float(mut f) => {
-                    f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?;
-                    let (bytes, close) = f.close()?;
-                    rg.append_column(&ChunkBytes(bytes), close)?;
+            let (bytes, close) = match slot {
+                Slot::Arrow(w) => {
+                    (*w).close()?.append_to_row_group(&mut rg)?;
+                    continue;
                 }
-                Slot::Small(mut f) => {
-                    f.flush_page(&mut self.compressor, &mut self.body, &mut self.levels)?;
-                    let (bytes, close) = f.close()?;
-                    rg.append_column(&ChunkBytes(bytes), close)?;
-                }
-            }
+                Slot::Float(f) => f.finish(zstd, body, levels)?,
+                Slot::Small(f) => f.finish(zstd, body, levels)?,
+            };
+            rg.append_column(&ChunkBytes(bytes), close)?;
         }
         rg.close()?;
         self.groups_written += 1;
@@ -545,10 +537,35 @@ impl<V: PageValues> Chunk<V> {
         self.pages.write_page(zstd, body, V::ENCODING)
     }
 
+    /// [`Chunk::flush_page`] when `page_values` values or [`MAX_PAGE_ROWS`] rows are staged.
+    fn flush_full_page(
+        &mut self,
+        page_values: usize,
+        zstd: &mut zstd::bulk::Compressor,
+        body: &mut Vec<u8>,
+        levels: &mut Vec<u8>,
+    ) -> Result<()> {
+        if self.values.staged() >= page_values || self.pages.page_rows >= MAX_PAGE_ROWS {
+            self.flush_page(zstd, body, levels)?;
+        }
+        Ok(())
+    }
+
     /// The chunk's bytes and the metadata `append_column` needs.
     fn close(self) -> Result<(Bytes, ColumnCloseResult)> {
         let statistics = self.values.statistics(&self.pages);
         self.pages.close(V::ENCODING, statistics)
+    }
+
+    /// The last page flushed, then [`Chunk::close`].
+    fn finish(
+        mut self,
+        zstd: &mut zstd::bulk::Compressor,
+        body: &mut Vec<u8>,
+        levels: &mut Vec<u8>,
+    ) -> Result<(Bytes, ColumnCloseResult)> {
+        self.flush_page(zstd, body, levels)?;
+        self.close()
     }
 }
 
