@@ -5,7 +5,7 @@
 //! The result is a flat record whose field names are the `--json` keys and, later, the
 //! Parquet column names; [`crate::outputs::OUTPUTS`] gives each one's unit and meaning.
 
-use crate::aircraft::{Aircraft, Fuselage, FuselageShape};
+use crate::aircraft::{Aircraft, Fuselage, FuselageShape, MachEffects};
 use crate::physics::atmosphere::{self, G0};
 use crate::physics::dynamics::rotate_lateral_derivatives;
 use crate::physics::lateral::{self, LateralDerivatives, LateralGeometry};
@@ -207,11 +207,13 @@ pub struct Aero {
 }
 
 /// The inputs a [`Planform`] is made of, and nothing else: the geometry of wing, tail, fin and
-/// fuselage, the aileron stations, the climb angle and the turn's load factor.
+/// fuselage, the aileron stations, the climb angle and the turn's load factor, and the
+/// low-speed aerodynamics that [`aerodynamics_at`] corrects for Mach.
 #[derive(Debug, Clone, PartialEq)]
 struct PlanformInputs {
     scalars: PlanformScalars,
     fuselage_shape: Option<FuselageShape>,
+    mach_effects: Option<MachEffects>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -231,6 +233,12 @@ struct PlanformScalars {
     aileron_outer: f64,
     climb_angle: f64,
     turn_load_factor: f64,
+    cl_alpha_wf: Option<f64>,
+    x_lwf_mac: f64,
+    cm0_wf: f64,
+    ht_cl_alpha: f64,
+    ht_downwash_gradient: Option<f64>,
+    vt_cy_beta: f64,
 }
 
 impl PlanformScalars {
@@ -252,6 +260,12 @@ impl PlanformScalars {
             aileron_outer: w.aileron_outer_station,
             climb_angle: ac.flight.climb_angle_deg,
             turn_load_factor: ac.flight.turn_load_factor,
+            cl_alpha_wf: w.cl_alpha_wf,
+            x_lwf_mac: w.x_lwf_mac,
+            cm0_wf: w.cm0_wf,
+            ht_cl_alpha: ht.cl_alpha,
+            ht_downwash_gradient: ht.downwash_gradient,
+            vt_cy_beta: vt.cy_beta,
         }
     }
 }
@@ -264,9 +278,18 @@ impl PlanformScalars {
 /// tail size, dihedral, speed, altitude — leave it alone), so the runner keeps one per worker
 /// and [`Planform::update`]s it: taking it costs 0.26 µs, a ninth of a case's analysis
 /// (benches `planform` and `analyze_on_planform`).
-#[derive(Debug, Clone, PartialEq)]
+///
+/// It also holds the low-speed aerodynamics of wing, tail and fin, so that the aerodynamics at
+/// a Mach number depend on the planform and the Mach number alone: a case's three Mach numbers
+/// (its own and the two of ∂Cm/∂V) are looked up in [`crate::memo::aero_at`] by the
+/// planform's `id` instead of being taken again for every CG position and tail size.
+///
+/// Two planforms are equal when their inputs are (everything else follows from them).
+#[derive(Debug, Clone)]
 pub struct Planform {
     inputs: PlanformInputs,
+    /// Unique to the planform taken (a clone keeps it): the memo's key.
+    id: u64,
     /// Λ = b²/S.
     aspect_ratio: f64,
     wing: Surface,
@@ -287,23 +310,35 @@ pub struct Planform {
     turn_bank: f64,
 }
 
+impl PartialEq for Planform {
+    fn eq(&self, other: &Planform) -> bool {
+        self.inputs == other.inputs
+    }
+}
+
 impl Planform {
     pub fn of(ac: &Aircraft) -> Planform {
         Planform::from_inputs(PlanformInputs {
             scalars: PlanformScalars::of(ac),
             fuselage_shape: ac.fuselage_shape.clone(),
+            mach_effects: ac.mach_effects.clone(),
         })
     }
 
     /// Takes the planform again if `ac`'s geometry is not the one this was made of.
     pub fn update(&mut self, ac: &Aircraft) {
         let scalars = PlanformScalars::of(ac);
-        if scalars != self.inputs.scalars || ac.fuselage_shape != self.inputs.fuselage_shape {
+        if scalars != self.inputs.scalars
+            || ac.fuselage_shape != self.inputs.fuselage_shape
+            || ac.mach_effects != self.inputs.mach_effects
+        {
             *self = Planform::of(ac);
         }
     }
 
     fn from_inputs(inputs: PlanformInputs) -> Planform {
+        static TAKEN: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let id = TAKEN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let p = &inputs.scalars;
         let lam = p.span * p.span / p.area;
         let half_span = 0.5 * p.span;
@@ -350,6 +385,7 @@ impl Planform {
             climb: crate::physics::dynamics::Climb::new(p.climb_angle),
             turn_bank: (1.0 / p.turn_load_factor).acos(),
             inputs,
+            id,
         }
     }
 }
@@ -362,15 +398,15 @@ impl Planform {
 /// - ∂αD/∂α: the given low-speed value × the wing's factor (DATCOM 4.4.1), or the
 ///   elliptic-wing far-field value 2(CLα)WF/(πΛ).
 pub fn aerodynamics(ac: &Aircraft, mach: f64) -> Aero {
-    let [aero] = aerodynamics_at(ac, &Planform::of(ac), [mach]);
+    let [aero] = aerodynamics_at(&Planform::of(ac), [mach]);
     aero
 }
 
-/// [`aerodynamics`] at several Mach numbers at once, on the aircraft's [`Planform`].
-pub fn aerodynamics_at<const N: usize>(ac: &Aircraft, pf: &Planform, machs: [f64; N]) -> [Aero; N] {
+/// [`aerodynamics`] at several Mach numbers at once, on an aircraft's [`Planform`] (which
+/// holds every input they take).
+pub fn aerodynamics_at<const N: usize>(pf: &Planform, machs: [f64; N]) -> [Aero; N] {
     let lam = pf.aspect_ratio;
-    let ht = &ac.horizontal_tail;
-    let vt = &ac.vertical_tail;
+    let p = &pf.inputs.scalars;
     let wing_at = pf.wing.lift_slopes(machs);
     // Compressibility factor CLα(M)/CLα(0) of a tail (1 without an aspect ratio).
     let factors = |s: Option<(Surface, f64)>| {
@@ -381,18 +417,19 @@ pub fn aerodynamics_at<const N: usize>(ac: &Aircraft, pf: &Planform, machs: [f64
         let mach = machs[i];
         let wing_slope = wing_at[i];
         let wing_factor = wing_slope / pf.wing_slope_0;
-        let cl_alpha_wf = ac.wing.cl_alpha_wf.map_or(wing_slope, |a| a * wing_factor);
-        let (x_ac_shift, cm0_shift) = ac.mach_effects.as_ref().map_or((0.0, 0.0), |t| t.at(mach));
+        let cl_alpha_wf = p.cl_alpha_wf.map_or(wing_slope, |a| a * wing_factor);
+        let (x_ac_shift, cm0_shift) =
+            (pf.inputs.mach_effects.as_ref()).map_or((0.0, 0.0), |t| t.at(mach));
         Aero {
             mach,
-            x_lwf: ac.wing.x_lwf_mac + x_ac_shift,
-            cm0_wf: ac.wing.cm0_wf + cm0_shift,
+            x_lwf: p.x_lwf_mac + x_ac_shift,
+            cm0_wf: p.cm0_wf + cm0_shift,
             wing: pf.wing,
             cl_alpha_wf,
-            cl_alpha_h: ht.cl_alpha * ht_factor[i],
-            cy_beta_v: vt.cy_beta * vt_factor[i],
-            downwash_gradient: ht
-                .downwash_gradient
+            cl_alpha_h: p.ht_cl_alpha * ht_factor[i],
+            cy_beta_v: p.vt_cy_beta * vt_factor[i],
+            downwash_gradient: p
+                .ht_downwash_gradient
                 .map_or_else(|| 2.0 * cl_alpha_wf / (PI * lam), |d| d * wing_factor),
         }
     })
@@ -595,9 +632,11 @@ fn trimmed(
     }
     let step = Trimmed::mach_step(mach);
     let [aero, below, above] = if neighbours {
-        aerodynamics_at(ac, pf, [mach, mach - step, mach + step])
+        crate::memo::aero_at(pf.id, mach, || {
+            aerodynamics_at(pf, [mach, mach - step, mach + step])
+        })
     } else {
-        let [aero] = aerodynamics_at(ac, pf, [mach]);
+        let [aero] = aerodynamics_at(pf, [mach]);
         [aero; 3]
     };
     let (s, l_mu) = (ac.wing.area, ac.wing.mac);

@@ -4,10 +4,14 @@
 //! results are the same bit for bit, whatever the order, the thread or the sharding of the
 //! cases; only the time changes (the power functions were 3 % of a case, perf).
 //!
+//! The aerodynamics at a case's three Mach numbers are remembered by planform and Mach number:
+//! one speed and altitude for every CG position and tail size of a grid.
+//!
 //! The level reasons' texts are remembered the same way, by what decides them.
 //!
 //! The physics modules stay free of state: the memos sit here, between them and the analysis.
 
+use crate::analysis::Aero;
 use crate::handling::{Reason, ReasonKey};
 use crate::physics::atmosphere::{self, Atmosphere};
 use crate::physics::dynamics::Angle;
@@ -71,6 +75,35 @@ pub fn powf(base: f64, exponent: f64) -> f64 {
             valid: true,
         });
         value
+    })
+}
+
+/// Entries the aerodynamics memo holds before it starts afresh: a study's speeds times its
+/// altitudes for one planform, a third of a megabyte at most.
+const AERO_ENTRIES: usize = 1024;
+
+thread_local! {
+    static AERO: std::cell::RefCell<hashbrown::HashMap<(u64, u64), [Aero; 3]>> =
+        std::cell::RefCell::new(hashbrown::HashMap::new());
+}
+
+/// `take()`, the aerodynamics at Mach `mach` and its two neighbours on the planform `planform`
+/// (its id: the planform holds every other input), remembered per thread. The nine lift
+/// slopes (wing, tail and fin) and three Mach-table lookups of a case's three Mach numbers were
+/// 6 % of a default-columns run's instructions, and a grid repeats its Mach numbers for every
+/// CG position and tail size.
+pub fn aero_at(planform: u64, mach: f64, take: impl FnOnce() -> [Aero; 3]) -> [Aero; 3] {
+    let key = (planform, mach.to_bits());
+    AERO.with_borrow_mut(|table| {
+        if let Some(aero) = table.get(&key) {
+            return *aero;
+        }
+        if table.len() >= AERO_ENTRIES {
+            table.clear();
+        }
+        let aero = take();
+        table.insert(key, aero);
+        aero
     })
 }
 

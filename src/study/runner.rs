@@ -1032,8 +1032,9 @@ values = [150.0, 280.0, 200.0, 120.0, 300.0, 230.0, 180.0, 100.0, 160.0, 210.0,
     }
 
     /// Case after case, a worker gives what a fresh working copy and planform give, on a grid
-    /// whose planform changes with one axis (sweep) and not with the others; `planform_axes`
-    /// tells them apart.
+    /// whose planform changes with two axes (sweep, and the tail's low-speed lift slope, which
+    /// the aerodynamics memo must not serve from before the change) and not with the others;
+    /// `planform_axes` tells them apart.
     #[test]
     fn worker_matches_fresh_cases_when_the_planform_changes() {
         let text = r#"
@@ -1044,6 +1045,9 @@ aircraft = "aircraft/a300.toml"
 path = "wing.sweep_quarter_chord_deg"
 values = [0.0, 28.0]
 [[axis]]
+path = "horizontal_tail.cl_alpha"
+values = [3.5, 4.5]
+[[axis]]
 path = "cg.x_over_mac"
 values = [0.2, 0.3]
 [[axis]]
@@ -1053,13 +1057,20 @@ values = [120.0, 180.0, 220.0]
         let study = Study::parse(text, "t.toml").unwrap();
         let base = crate::aircraft::a300_with(&study.fixed);
         let mut w = CaseWorker::new(&study, &base);
-        assert_eq!(w.planform_axes, vec![true, false, false]);
+        assert_eq!(w.planform_axes, vec![true, true, false, false]);
         let mut record = Analysis::default();
         for case in 0..study.case_count() {
             w.set_case(&study, case).unwrap();
             w.analyze(true, &mut record).unwrap();
-            let mut idx = vec![0; study.axes.len()];
-            let fresh = evaluate(&study, &mut base.clone(), case, &mut idx).unwrap();
+            // In a thread of its own: with none of the memos of this one's earlier cases.
+            let fresh = std::thread::scope(|s| {
+                s.spawn(|| {
+                    let mut idx = vec![0; study.axes.len()];
+                    evaluate(&study, &mut base.clone(), case, &mut idx).unwrap()
+                })
+                .join()
+                .unwrap()
+            });
             // As JSON: the records hold NaN where a reason has no value.
             let json = |a: &Analysis| serde_json::to_string(a).unwrap();
             assert_eq!(json(&record), json(&fresh), "case {case}");
