@@ -588,6 +588,8 @@ struct Trimmed {
     /// The aerodynamics at Mach − δ and Mach + δ, δ = [`Trimmed::mach_step`], for ∂Cm/∂V
     /// (computed with `aero`, as the planform terms are shared).
     aero_neighbours: [Aero; 2],
+    /// The minimal tail remembered with `aero` ([`crate::memo::min_sh_over_s`]).
+    min_tail: crate::memo::MinTail,
     lon: Longitudinal,
     cl: f64,
     mu: f64,
@@ -631,13 +633,13 @@ fn trimmed(
         });
     }
     let step = Trimmed::mach_step(mach);
-    let [aero, below, above] = if neighbours {
+    let ([aero, below, above], min_tail) = if neighbours {
         crate::memo::aero_at(pf.id, mach, || {
             aerodynamics_at(pf, [mach, mach - step, mach + step])
         })
     } else {
         let [aero] = aerodynamics_at(pf, [mach]);
-        [aero; 3]
+        ([aero; 3], crate::memo::MinTail::default())
     };
     let (s, l_mu) = (ac.wing.area, ac.wing.mac);
     let x_cg = ac.cg.x_over_mac;
@@ -666,6 +668,7 @@ fn trimmed(
         mach,
         aero,
         aero_neighbours: [below, above],
+        min_tail,
         lon,
         cl,
         mu,
@@ -834,6 +837,7 @@ pub fn analyze_into(
         mach,
         aero,
         aero_neighbours: [aero_below, aero_above],
+        min_tail,
         lon,
         cl,
         mu,
@@ -1256,7 +1260,8 @@ pub fn analyze_into(
     out.trim_tab_deg = trim_tab.map(deg);
     out.sh_over_s_stability_limit = sc.sh_over_s_stability(x_cg);
     out.sh_over_s_control_limit = sc.sh_over_s_control(x_cg);
-    out.sh_over_s_min = sc.min_sh_over_s(ac.requirements.cg_range_mac);
+    out.sh_over_s_min =
+        crate::memo::min_sh_over_s(min_tail, (pf.id, mach), &sc, ac.requirements.cg_range_mac);
     out.cg_forward_limit_mac = cg_fwd;
     out.cg_aft_limit_mac = cg_aft;
     out.lateral = ld;

@@ -5,7 +5,8 @@
 //! cases; only the time changes (the power functions were 3 % of a case, perf).
 //!
 //! The aerodynamics at a case's three Mach numbers are remembered by planform and Mach number:
-//! one speed and altitude for every CG position and tail size of a grid.
+//! one speed and altitude for every CG position and tail size of a grid; with them the minimal
+//! tail of the scissor plot, which depends on neither.
 //!
 //! The level reasons' texts are remembered the same way, by what decides them.
 //!
@@ -15,6 +16,7 @@ use crate::analysis::Aero;
 use crate::handling::{Reason, ReasonKey};
 use crate::physics::atmosphere::{self, Atmosphere};
 use crate::physics::dynamics::Angle;
+use crate::physics::tail_sizing::Scissor;
 use std::cell::Cell;
 
 /// Entries of the `powf` memo (direct-mapped): a study's speeds, each paired with its two
@@ -82,8 +84,21 @@ pub fn powf(base: f64, exponent: f64) -> f64 {
 /// altitudes for one planform, a third of a megabyte at most.
 const AERO_ENTRIES: usize = 1024;
 
+/// One entry of the aerodynamics memo: the aerodynamics, and the minimal tail last taken with
+/// them.
+struct AeroEntry {
+    aero: [Aero; 3],
+    min_tail: MinTail,
+}
+
+/// The minimal tail last taken with an entry's aerodynamics ([`min_sh_over_s`]), by the bits
+/// of its scissor inputs and CG range; handed out by [`aero_at`] with the aerodynamics, so that
+/// a hit takes one lookup for both.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MinTail(Option<([u64; 12], Option<f64>)>);
+
 thread_local! {
-    static AERO: std::cell::RefCell<hashbrown::HashMap<(u64, u64), [Aero; 3]>> =
+    static AERO: std::cell::RefCell<hashbrown::HashMap<(u64, u64), AeroEntry>> =
         std::cell::RefCell::new(hashbrown::HashMap::new());
 }
 
@@ -92,19 +107,61 @@ thread_local! {
 /// slopes (wing, tail and fin) and three Mach-table lookups of a case's three Mach numbers were
 /// 6 % of a default-columns run's instructions, and a grid repeats its Mach numbers for every
 /// CG position and tail size.
-pub fn aero_at(planform: u64, mach: f64, take: impl FnOnce() -> [Aero; 3]) -> [Aero; 3] {
+pub fn aero_at(planform: u64, mach: f64, take: impl FnOnce() -> [Aero; 3]) -> ([Aero; 3], MinTail) {
     let key = (planform, mach.to_bits());
     AERO.with_borrow_mut(|table| {
-        if let Some(aero) = table.get(&key) {
-            return *aero;
+        if let Some(entry) = table.get(&key) {
+            return (entry.aero, entry.min_tail);
         }
         if table.len() >= AERO_ENTRIES {
             table.clear();
         }
         let aero = take();
-        table.insert(key, aero);
-        aero
+        let min_tail = MinTail::default();
+        table.insert(key, AeroEntry { aero, min_tail });
+        (aero, min_tail)
     })
+}
+
+/// [`Scissor::min_sh_over_s`] of `sc` and `cg_range`, remembered with the aerodynamics of
+/// [`aero_at`]`(planform, mach)` that `sc` was made from (224 instructions a case, 1.7 %):
+/// `kept` is what that call handed out. Every input (with the tail arm and dynamic-pressure
+/// ratio, CLmax and Cm0 with flaps, the requirements) is compared bit for bit with those it
+/// was taken with, so a study that varies them takes it again.
+pub fn min_sh_over_s(
+    kept: MinTail,
+    (planform, mach): (u64, f64),
+    sc: &Scissor,
+    cg_range: f64,
+) -> Option<f64> {
+    let inputs = [
+        sc.cl_alpha_wf,
+        sc.cl_alpha_h,
+        sc.downwash_gradient,
+        sc.q_ratio,
+        sc.r_h_star,
+        sc.l_mu,
+        sc.x_lwf,
+        sc.min_static_margin,
+        sc.cm0_wf_high_lift,
+        sc.cl_wf_max,
+        sc.cl_h_min,
+        cg_range,
+    ]
+    .map(f64::to_bits);
+    // Word by word, without a call to `bcmp`.
+    if let MinTail(Some((bits, value))) = kept
+        && bits.iter().zip(&inputs).fold(0, |d, (a, b)| d | (a ^ b)) == 0
+    {
+        return value;
+    }
+    let value = sc.min_sh_over_s(cg_range);
+    AERO.with_borrow_mut(|table| {
+        if let Some(entry) = table.get_mut(&(planform, mach.to_bits())) {
+            entry.min_tail = MinTail(Some((inputs, value)));
+        }
+    });
+    value
 }
 
 /// Entries of the angle memo (direct-mapped, per thread): an aircraft's few constant angles.

@@ -1033,8 +1033,9 @@ values = [150.0, 280.0, 200.0, 120.0, 300.0, 230.0, 180.0, 100.0, 160.0, 210.0,
 
     /// Case after case, a worker gives what a fresh working copy and planform give, on a grid
     /// whose planform changes with two axes (sweep, and the tail's low-speed lift slope, which
-    /// the aerodynamics memo must not serve from before the change) and not with the others;
-    /// `planform_axes` tells them apart.
+    /// the aerodynamics memo must not serve from before the change) and not with the others
+    /// (among them the required CG range, which the minimal tail remembered with the
+    /// aerodynamics depends on); `planform_axes` tells them apart.
     #[test]
     fn worker_matches_fresh_cases_when_the_planform_changes() {
         let text = r#"
@@ -1048,6 +1049,9 @@ values = [0.0, 28.0]
 path = "horizontal_tail.cl_alpha"
 values = [3.5, 4.5]
 [[axis]]
+path = "requirements.cg_range_mac"
+values = [0.3, 0.25]
+[[axis]]
 path = "cg.x_over_mac"
 values = [0.2, 0.3]
 [[axis]]
@@ -1057,7 +1061,7 @@ values = [120.0, 180.0, 220.0]
         let study = Study::parse(text, "t.toml").unwrap();
         let base = crate::aircraft::a300_with(&study.fixed);
         let mut w = CaseWorker::new(&study, &base);
-        assert_eq!(w.planform_axes, vec![true, true, false, false]);
+        assert_eq!(w.planform_axes, vec![true, true, false, false, false]);
         let mut record = Analysis::default();
         for case in 0..study.case_count() {
             w.set_case(&study, case).unwrap();
