@@ -81,8 +81,9 @@ pub fn powf(base: f64, exponent: f64) -> f64 {
 }
 
 /// Entries the aerodynamics memo holds before it starts afresh: a study's speeds times its
-/// altitudes for one planform, a third of a megabyte at most.
-const AERO_ENTRIES: usize = 1024;
+/// altitudes for one planform. 896 fill 1,024 buckets of the table (at its load factor of 7/8)
+/// of 450 bytes each: under half a megabyte a thread.
+const AERO_ENTRIES: usize = 896;
 
 /// One entry of the aerodynamics memo: the aerodynamics, and the minimal tail last taken with
 /// them.
