@@ -316,17 +316,21 @@ pub fn quartic_roots(c: &[f64; 4]) -> [C64; 4] {
 
 /// Newton steps on p(s). The roots come as the two quadratic factors' pairs (0, 1) and (2, 3);
 /// of a conjugate pair only the first root is iterated and the other set to its conjugate
-/// (p has real coefficients, so its iterates would be exactly the conjugates anyway).
-fn polish(c: &[f64; 4], roots: &mut [C64; 4]) {
+/// (p has real coefficients, so its iterates would be exactly the conjugates anyway). Returns
+/// which roots [`newton`] left converged (a conjugate partner as its partner).
+fn polish(c: &[f64; 4], roots: &mut [C64; 4]) -> [bool; 4] {
+    let mut converged = [false; 4];
     for k in [0, 2] {
         let conjugate = roots[k].im != 0.0 && roots[k + 1] == roots[k].conj();
-        newton(c, &mut roots[k]);
+        converged[k] = newton(c, &mut roots[k]);
         if conjugate {
             roots[k + 1] = roots[k].conj();
+            converged[k + 1] = converged[k];
         } else {
-            newton(c, &mut roots[k + 1]);
+            converged[k + 1] = newton(c, &mut roots[k + 1]);
         }
     }
+    converged
 }
 
 /// Up to two Newton steps on one root; a real root stays real. Newton converges
@@ -337,24 +341,33 @@ fn polish(c: &[f64; 4], roots: &mut [C64; 4]) {
 /// The magnitudes are compared squared (no square roots): |p'| against 10⁻³⁰⁰ as |p'|²
 /// against 10⁻³⁰⁰·10⁻³⁰⁰ would underflow, so a vanishing p' is caught by the step that is not
 /// finite instead (the root is left as it is, as before).
-fn newton(c: &[f64; 4], z: &mut C64) {
+///
+/// Returns whether the last step taken was smaller than 10⁻⁸|z| (*converged*). Such a root
+/// passes the residual check of [`eigenvalues`] without it being taken: with the step
+/// h = −p(z₀)/p'(z₀) the first-order terms of p(z₀ + h) cancel, and the rest,
+/// Σⱼ≥₂ p⁽ʲ⁾(z₀) hʲ/j!, is at most Σₖ |cₖ||z|ᵏ · Σⱼ≥₂ C(4, j) |h/z|ʲ ≈ 6·10⁻¹⁶ of the
+/// residual's scale (its rounding about 10⁻¹⁶ of it), far below the check's 10⁻¹¹; the roots are
+/// the same, and the check's two evaluations of p a matrix are saved (tested).
+fn newton(c: &[f64; 4], z: &mut C64) -> bool {
     if z.im == 0.0 {
-        if newton_real(c, &mut z.re) {
+        let (stepped, converged) = newton_real(c, &mut z.re);
+        if stepped {
             z.im = 0.0;
         }
-        return;
+        return converged;
     }
     for _ in 0..2 {
         let (p, dp) = eval(c, *z);
         let step = p / dp;
         if !step.re.is_finite() || !step.im.is_finite() {
-            break;
+            return false;
         }
         *z -= step;
         if step.norm_sqr() <= 1e-16 * z.norm_sqr() {
-            break;
+            return true;
         }
     }
+    false
 }
 
 /// p(x) and p'(x) at a real x: the real parts of [`eval`] there, bit for bit (the imaginary
@@ -371,22 +384,23 @@ fn eval_real(c: &[f64; 4], x: f64) -> (f64, f64) {
 /// [`newton`] on a real root in real arithmetic, the same steps bit for bit: the step is
 /// (p·p')/(p'·p'), as the complex quotient forms it, not p/p'. Roll and spiral are two of the
 /// five roots polished per case (a conjugate pair is polished once); in complex arithmetic
-/// each of their steps took four times the multiplications. True when a step was taken.
-fn newton_real(c: &[f64; 4], x: &mut f64) -> bool {
+/// each of their steps took four times the multiplications. Whether a step was taken, and
+/// whether the last one converged (as in [`newton`]).
+fn newton_real(c: &[f64; 4], x: &mut f64) -> (bool, bool) {
     let mut stepped = false;
     for _ in 0..2 {
         let (p, dp) = eval_real(c, *x);
         let step = (p * dp) / (dp * dp);
         if !step.is_finite() {
-            break;
+            return (stepped, false);
         }
         *x -= step;
         stepped = true;
         if step * step <= 1e-16 * (*x * *x) {
-            break;
+            return (true, true);
         }
     }
-    stepped
+    (stepped, false)
 }
 
 /// |z| without the overflow-safe (and slow) hypot: eigenvalues of state matrices are moderate.
@@ -447,11 +461,14 @@ pub fn eigenvalues(a: &[[f64; 4]; 4]) -> Option<([C64; 4], Method)> {
         char_poly(a)
     };
     let mut roots = quartic_roots(&c);
-    polish(&c, &mut roots);
-    // A conjugate partner (set by `polish`) has its partner's residual: checked once.
+    let converged = polish(&c, &mut roots);
+    // A conjugate partner (set by `polish`) has its partner's residual: checked once; a root
+    // Newton left converged needs no check (see `newton`).
     let ok = roots.iter().enumerate().all(|(k, z)| {
         let partner_checked = k % 2 == 1 && z.im != 0.0 && *z == roots[k - 1].conj();
-        z.re.is_finite() && z.im.is_finite() && (partner_checked || residual(&c, *z) < 1e-11)
+        z.re.is_finite()
+            && z.im.is_finite()
+            && (converged[k] || partner_checked || residual(&c, *z) < 1e-11)
     });
     // Vieta check: the roots' sum must be the trace.
     let sum: f64 = roots.iter().map(|z| z.re).sum();
@@ -632,6 +649,49 @@ mod tests {
             quartic > 1500,
             "the fast path should serve most matrices: {quartic}/2000"
         );
+    }
+
+    /// A root that Newton left converged passes the residual check by a wide margin, so that
+    /// [`eigenvalues`] may skip the check for it; and a multiple root, where Newton converges
+    /// slowly, is not taken for converged (it is left to the check).
+    #[test]
+    fn converged_roots_pass_the_residual_check() {
+        let mut rnd = uniform(4711);
+        let (mut converged_roots, mut worst) = (0, 0.0_f64);
+        for _ in 0..4000 {
+            let mut a = [[0.0; 4]; 4];
+            for row in a.iter_mut() {
+                for x in row.iter_mut() {
+                    *x = rnd() * 10f64.powf(2.0 * rnd());
+                }
+            }
+            let c = char_poly(&a);
+            let mut roots = quartic_roots(&c);
+            let converged = polish(&c, &mut roots);
+            for (z, done) in roots.iter().zip(converged) {
+                if done {
+                    converged_roots += 1;
+                    worst = worst.max(residual(&c, *z));
+                }
+            }
+        }
+        assert!(
+            converged_roots > 14_000,
+            "{converged_roots} of 16,000 roots converged"
+        );
+        assert!(
+            worst < 1e-13,
+            "worst residual of a converged root {worst:e}"
+        );
+        // (s + 1)⁴: a fourfold root, which Newton approaches linearly.
+        let c = [4.0, 6.0, 4.0, 1.0];
+        let mut roots = [
+            C64::new(-1.001, 0.0),
+            C64::new(-0.999, 0.0),
+            C64::new(-1.0, 1e-3),
+            C64::new(-1.0, -1e-3),
+        ];
+        assert_eq!(polish(&c, &mut roots), [false; 4], "{roots:?}");
     }
 
     #[test]
