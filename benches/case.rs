@@ -117,6 +117,29 @@ fn eigen_quartic(b: Bencher) {
     b.bench(|| eigen::eigenvalues(black_box(&m)));
 }
 
+/// Both matrices of a case, one after the other (`eigen_two`) and side by side (`eigen_pair`,
+/// as the runner takes them).
+#[divan::bench]
+fn eigen_two(b: Bencher) {
+    let ac = a300();
+    let a = analyze(&ac, COND).unwrap();
+    let (long, lat) = (a.dynamics.long.a, a.dynamics.lat.a);
+    b.bench(|| {
+        (
+            eigen::eigenvalues(black_box(&long)),
+            eigen::eigenvalues(black_box(&lat)),
+        )
+    });
+}
+
+#[divan::bench]
+fn eigen_pair(b: Bencher) {
+    let ac = a300();
+    let a = analyze(&ac, COND).unwrap();
+    let (long, lat) = (a.dynamics.long.a, a.dynamics.lat.a);
+    b.bench(|| eigen::eigenvalues_pair(black_box(&long), black_box(&lat)));
+}
+
 #[divan::bench]
 fn eigen_schur(b: Bencher) {
     let ac = a300();

@@ -5,6 +5,7 @@
 use crate::aircraft::{AircraftClass, InertiaForm};
 use crate::handling::{self, Category, Rating};
 use crate::physics::dynamics::{Angle, LateralInputs, LinearModel, LongitudinalInputs};
+use crate::physics::eigen;
 use crate::physics::modes::{self, LateralSlots, LongitudinalSlots, Mode};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
@@ -359,8 +360,11 @@ pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<
     // instructions (cachegrind). A failure (the lateral eigenvalues after the longitudinal
     // ones) can leave them partly written: the row is then a failed one, which reads none.
     let [sp, ph, dr, roll, spiral] = &mut out.modes;
-    let long_method = modes::longitudinal_modes_into(
+    // Both matrices' eigenvalues side by side (the same values, in less time).
+    let [long_poles, lat_poles] = eigen::eigenvalues_pair(&out.long.a, &out.lat.a);
+    let long_method = modes::longitudinal_modes_of(
         &out.long.a,
+        long_poles?,
         LongitudinalSlots {
             short_period: &mut sp.exact,
             phugoid: &mut ph.exact,
@@ -369,9 +373,10 @@ pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<
         },
     )?
     .1;
-    let lat = modes::lateral_modes_into(
+    let lat = modes::lateral_modes_of(
         &out.lat.a,
         inp.lat.v0,
+        lat_poles?,
         LateralSlots {
             dutch_roll: &mut dr.exact,
             roll: &mut roll.exact,

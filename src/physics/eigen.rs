@@ -236,13 +236,15 @@ fn cube_root(x: f64) -> f64 {
     halley(halley(halley(guess))).copysign(x)
 }
 
-/// Largest real root of t³ + a t² + b t + c, polished by Newton.
-fn largest_real_cubic_root(a: f64, b: f64, c: f64) -> f64 {
+/// The largest real root of t³ + a t² + b t + c in closed form (Cardano, or the trigonometric
+/// form for three real roots), before [`cubic_newton`].
+#[inline(always)]
+fn cubic_guess(a: f64, b: f64, c: f64) -> f64 {
     let p = b - a * a / 3.0;
     let q = 2.0 * a * a * a / 27.0 - a * b / 3.0 + c;
     let shift = -a / 3.0;
     let disc = q * q / 4.0 + p * p * p / 27.0;
-    let mut t = if disc < 0.0 {
+    if disc < 0.0 {
         // Three real roots: trigonometric form, k = 0 is the largest.
         let r = (-p / 3.0).sqrt();
         let arg = (-q / (2.0 * r * r * r)).clamp(-1.0, 1.0);
@@ -250,7 +252,12 @@ fn largest_real_cubic_root(a: f64, b: f64, c: f64) -> f64 {
     } else {
         let sd = disc.sqrt();
         cube_root(-q / 2.0 + sd) + cube_root(-q / 2.0 - sd) + shift
-    };
+    }
+}
+
+/// Up to three Newton steps on t³ + a t² + b t + c from `t`.
+#[inline(always)]
+fn cubic_newton(a: f64, b: f64, c: f64, mut t: f64) -> f64 {
     for _ in 0..3 {
         let f = ((t + a) * t + b) * t + c;
         let df = (3.0 * t + 2.0 * a) * t + b;
@@ -284,40 +291,86 @@ fn quadratic(b: f64, c: f64) -> [C64; 2] {
 
 /// Roots of the monic quartic s⁴ + c3 s³ + c2 s² + c1 s + c0 (Ferrari), unpolished.
 pub fn quartic_roots(c: &[f64; 4]) -> [C64; 4] {
-    let [c3, c2, c1, c0] = *c;
-    let sh = c3 / 4.0;
-    // Depressed quartic y⁴ + p y² + q y + r, s = y − c3/4.
-    let p = c2 - 3.0 * c3 * c3 / 8.0;
-    let q = c1 - c3 * c2 / 2.0 + c3 * c3 * c3 / 8.0;
-    let r = c0 - c3 * c1 / 4.0 + c3 * c3 * c2 / 16.0 - 3.0 * c3.powi(4) / 256.0;
-    // Biquadratic when |q| ≤ 10⁻¹⁴ s^(3/2), s = max(|p|, √|r|, |q|^(2/3)): squared, and as
-    // the |q| term can only hold for q = 0, q² ≤ 10⁻²⁸ max(|p|³, |r|^(3/2)) (no powf, no cbrt).
-    let cube = (p.abs().powi(3)).max(r.abs() * r.abs().sqrt());
-    let shift = |ys: [C64; 4]| ys.map(|y| y - sh);
-    if q == 0.0 || q * q <= 1e-28 * cube {
-        // Biquadratic: y² = z, z² + p z + r = 0.
-        let zs = quadratic(p, r);
-        let mut out = [C64::new(0.0, 0.0); 4];
-        for (i, z) in zs.iter().enumerate() {
-            let w = z.sqrt();
-            out[2 * i] = w;
-            out[2 * i + 1] = -w;
+    let d = Depressed::of(c);
+    let m = (!d.biquadratic).then(|| {
+        let [a, b, c] = d.resolvent();
+        cubic_newton(a, b, c, cubic_guess(a, b, c))
+    });
+    d.roots(m)
+}
+
+/// The depressed quartic y⁴ + p y² + q y + r of a monic quartic, s = y − c3/4 — the stages of
+/// [`quartic_roots`], which [`eigenvalues_pair`] takes for two quartics side by side.
+#[derive(Clone, Copy)]
+struct Depressed {
+    sh: f64,
+    p: f64,
+    q: f64,
+    r: f64,
+    /// Biquadratic (q negligible): no resolvent cubic.
+    biquadratic: bool,
+}
+
+impl Depressed {
+    #[inline(always)]
+    fn of(c: &[f64; 4]) -> Depressed {
+        let [c3, c2, c1, c0] = *c;
+        let sh = c3 / 4.0;
+        let p = c2 - 3.0 * c3 * c3 / 8.0;
+        let q = c1 - c3 * c2 / 2.0 + c3 * c3 * c3 / 8.0;
+        let r = c0 - c3 * c1 / 4.0 + c3 * c3 * c2 / 16.0 - 3.0 * c3.powi(4) / 256.0;
+        // Biquadratic when |q| ≤ 10⁻¹⁴ s^(3/2), s = max(|p|, √|r|, |q|^(2/3)): squared, and as
+        // the |q| term can only hold for q = 0, q² ≤ 10⁻²⁸ max(|p|³, |r|^(3/2)) (no powf, no
+        // cbrt).
+        let cube = (p.abs().powi(3)).max(r.abs() * r.abs().sqrt());
+        let biquadratic = q == 0.0 || q * q <= 1e-28 * cube;
+        Depressed {
+            sh,
+            p,
+            q,
+            r,
+            biquadratic,
         }
-        return shift(out);
     }
-    // Resolvent cubic m³ + p m² + (p²/4 − r) m − q²/8 = 0; its largest root is > 0.
-    let m = largest_real_cubic_root(p, p * p / 4.0 - r, -q * q / 8.0).max(1e-300);
-    let s2m = (2.0 * m).sqrt();
-    // (y² + p/2 + m)² = 2m (y − q/(4m))²  ⇒  y² ∓ √(2m) y + (p/2 + m ± q/(2√(2m))) = 0.
-    let [y1, y2] = quadratic(-s2m, p / 2.0 + m + q / (2.0 * s2m));
-    let [y3, y4] = quadratic(s2m, p / 2.0 + m - q / (2.0 * s2m));
-    shift([y1, y2, y3, y4])
+
+    /// Coefficients of the resolvent cubic m³ + p m² + (p²/4 − r) m − q²/8 = 0; its largest
+    /// root is > 0.
+    #[inline(always)]
+    fn resolvent(&self) -> [f64; 3] {
+        let (p, q, r) = (self.p, self.q, self.r);
+        [p, p * p / 4.0 - r, -q * q / 8.0]
+    }
+
+    /// The four roots, from the resolvent's largest root `m` (`None` when biquadratic).
+    #[inline(always)]
+    fn roots(&self, m: Option<f64>) -> [C64; 4] {
+        let (p, q, r, sh) = (self.p, self.q, self.r, self.sh);
+        let shift = |ys: [C64; 4]| ys.map(|y| y - sh);
+        let Some(m) = m else {
+            // Biquadratic: y² = z, z² + p z + r = 0.
+            let zs = quadratic(p, r);
+            let mut out = [C64::new(0.0, 0.0); 4];
+            for (i, z) in zs.iter().enumerate() {
+                let w = z.sqrt();
+                out[2 * i] = w;
+                out[2 * i + 1] = -w;
+            }
+            return shift(out);
+        };
+        let m = m.max(1e-300);
+        let s2m = (2.0 * m).sqrt();
+        // (y² + p/2 + m)² = 2m (y − q/(4m))²  ⇒  y² ∓ √(2m) y + (p/2 + m ± q/(2√(2m))) = 0.
+        let [y1, y2] = quadratic(-s2m, p / 2.0 + m + q / (2.0 * s2m));
+        let [y3, y4] = quadratic(s2m, p / 2.0 + m - q / (2.0 * s2m));
+        shift([y1, y2, y3, y4])
+    }
 }
 
 /// Newton steps on p(s). The roots come as the two quadratic factors' pairs (0, 1) and (2, 3);
 /// of a conjugate pair only the first root is iterated and the other set to its conjugate
 /// (p has real coefficients, so its iterates would be exactly the conjugates anyway). Returns
 /// which roots [`newton`] left converged (a conjugate partner as its partner).
+#[inline(always)]
 fn polish(c: &[f64; 4], roots: &mut [C64; 4]) -> [bool; 4] {
     let mut converged = [false; 4];
     for k in [0, 2] {
@@ -434,6 +487,40 @@ pub fn schur_eigenvalues(a: &[[f64; 4]; 4]) -> Option<[C64; 4]> {
 /// All four eigenvalues of a real 4×4 matrix and the method used. `None` only when both
 /// methods fail (non-finite input).
 pub fn eigenvalues(a: &[[f64; 4]; 4]) -> Option<([C64; 4], Method)> {
+    let (c, scale) = coefficients(a)?;
+    let mut roots = quartic_roots(&c);
+    let converged = polish(&c, &mut roots);
+    accept(a, &c, scale, roots, converged)
+}
+
+/// [`eigenvalues`] of two matrices, bit for bit, taken stage by stage side by side: each
+/// stage of one quartic is a chain of dependent operations (square roots, divisions, the
+/// arc cosine and cosine of the resolvent cubic, its Newton steps), whose latency the
+/// processor hides by running the other quartic's stage beside it, which it cannot do when
+/// one matrix's thousand instructions come after the other's.
+pub fn eigenvalues_pair(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> [Option<([C64; 4], Method)>; 2] {
+    let (ca, cb) = (coefficients(a), coefficients(b));
+    let (Some((ca, scale_a)), Some((cb, scale_b))) = (ca, cb) else {
+        return [eigenvalues(a), eigenvalues(b)];
+    };
+    let (da, db) = (Depressed::of(&ca), Depressed::of(&cb));
+    let (ra, rb) = (da.resolvent(), db.resolvent());
+    let guess_a = (!da.biquadratic).then(|| cubic_guess(ra[0], ra[1], ra[2]));
+    let guess_b = (!db.biquadratic).then(|| cubic_guess(rb[0], rb[1], rb[2]));
+    let ma = guess_a.map(|t| cubic_newton(ra[0], ra[1], ra[2], t));
+    let mb = guess_b.map(|t| cubic_newton(rb[0], rb[1], rb[2], t));
+    let (mut roots_a, mut roots_b) = (da.roots(ma), db.roots(mb));
+    let (conv_a, conv_b) = (polish(&ca, &mut roots_a), polish(&cb, &mut roots_b));
+    [
+        accept(a, &ca, scale_a, roots_a, conv_a),
+        accept(b, &cb, scale_b, roots_b, conv_b),
+    ]
+}
+
+/// The characteristic polynomial of `a` and its largest |aij|; `None` when an entry is not
+/// finite.
+#[inline(always)]
+fn coefficients(a: &[[f64; 4]; 4]) -> Option<([f64; 4], f64)> {
     // The largest |aij| and whether all are finite, in one pass of plain comparisons (false
     // for NaN): `f64::max` and `is_finite` took a NaN test and a blend per entry, a third of
     // this function's own instructions (cachegrind). With every entry finite, the maximum is
@@ -460,8 +547,20 @@ pub fn eigenvalues(a: &[[f64; 4]; 4]) -> Option<([C64; 4], Method)> {
     } else {
         char_poly(a)
     };
-    let mut roots = quartic_roots(&c);
-    let converged = polish(&c, &mut roots);
+    Some((c, scale))
+}
+
+/// The polished roots of `a`'s characteristic polynomial `c` if they pass the checks, else the
+/// Schur decomposition's eigenvalues.
+#[inline(always)]
+fn accept(
+    a: &[[f64; 4]; 4],
+    c: &[f64; 4],
+    scale: f64,
+    roots: [C64; 4],
+    converged: [bool; 4],
+) -> Option<([C64; 4], Method)> {
+    let c = *c;
     // A conjugate partner (set by `polish`) has its partner's residual: checked once; a root
     // Newton left converged needs no check (see `newton`).
     let ok = roots.iter().enumerate().all(|(k, z)| {
@@ -692,6 +791,68 @@ mod tests {
             C64::new(-1.0, -1e-3),
         ];
         assert_eq!(polish(&c, &mut roots), [false; 4], "{roots:?}");
+    }
+
+    /// Two matrices side by side give each one's eigenvalues and method bit for bit: random
+    /// matrices of both patterns, with zeros (biquadratic and repeated roots among them), and
+    /// a non-finite one beside a finite one.
+    #[test]
+    fn pairs_are_the_single_eigenvalues() {
+        let mut rnd = uniform(2024);
+        let mut matrix = |pattern: &[[Cell; 4]; 4]| {
+            let mut a = [[0.0; 4]; 4];
+            for i in 0..4 {
+                for j in 0..4 {
+                    a[i][j] = match pattern[i][j] {
+                        Cell::Zero => 0.0,
+                        Cell::One => 1.0,
+                        // A fifth of the free entries zero.
+                        Cell::Any if rnd() < -0.6 => 0.0,
+                        Cell::Any => rnd() * 10f64.powf(2.0 * rnd()),
+                    };
+                }
+            }
+            a
+        };
+        let bits = |r: Option<([C64; 4], Method)>| {
+            r.map(|(z, m)| (z.map(|z| (z.re.to_bits(), z.im.to_bits())), m))
+        };
+        let mut methods = [0; 2];
+        for k in 0..3000 {
+            let a = matrix(&LONGITUDINAL);
+            let b = if k % 2 == 0 {
+                matrix(&LATERAL)
+            } else {
+                matrix(&[[Cell::Any; 4]; 4])
+            };
+            let [pa, pb] = eigenvalues_pair(&a, &b);
+            assert_eq!(bits(pa), bits(eigenvalues(&a)), "{a:?}");
+            assert_eq!(bits(pb), bits(eigenvalues(&b)), "{b:?}");
+            for r in [pa, pb] {
+                methods[usize::from(r.unwrap().1 == Method::Schur)] += 1;
+            }
+        }
+        assert!(
+            methods[0] > 5000 && methods[1] > 0,
+            "quartic, Schur: {methods:?}"
+        );
+        let mut bad = matrix(&LATERAL);
+        bad[2][1] = f64::NAN;
+        let good = matrix(&LONGITUDINAL);
+        let [pg, pbad] = eigenvalues_pair(&good, &bad);
+        assert!(pbad.is_none());
+        assert_eq!(bits(pg), bits(eigenvalues(&good)));
+        // The biquadratic branch: a matrix whose quartic has no odd part.
+        let biq = [
+            [0.0, 1.0, 0.0, 0.0],
+            [-4.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            [0.0, 0.0, -9.0, 0.0],
+        ];
+        assert!(Depressed::of(&char_poly(&biq)).biquadratic);
+        let [p1, p2] = eigenvalues_pair(&biq, &good);
+        assert_eq!(bits(p1), bits(eigenvalues(&biq)));
+        assert_eq!(bits(p2), bits(eigenvalues(&good)));
     }
 
     #[test]

@@ -315,7 +315,18 @@ pub fn longitudinal_modes_into(
     a: &Mat4,
     out: LongitudinalSlots,
 ) -> Option<([C64; 4], eigen::Method)> {
-    let (p, method) = eigen::eigenvalues(a)?;
+    longitudinal_modes_of(a, eigen::eigenvalues(a)?, out)
+}
+
+/// [`longitudinal_modes_into`] from the eigenvalues of `a` (of [`eigen::eigenvalues`] or
+/// [`eigen::eigenvalues_pair`]).
+// Inlined into each case's analysis: its result is built in place (README, Performance).
+#[inline(always)]
+pub fn longitudinal_modes_of(
+    a: &Mat4,
+    (p, method): ([C64; 4], eigen::Method),
+    out: LongitudinalSlots,
+) -> Option<([C64; 4], eigen::Method)> {
     let sp_a = short_period_approx(a);
     let ph_a = phugoid_approx(a);
     let p_abs = p.map(abs);
@@ -495,7 +506,19 @@ pub fn lateral_modes(a: &Mat4, v0: f64) -> Option<LateralModes> {
 /// [`lateral_modes`] written into `out` (see [`longitudinal_modes_into`]). `None`, with `out`
 /// as it was, when the eigenvalues fail.
 pub fn lateral_modes_into(a: &Mat4, v0: f64, out: LateralSlots) -> Option<LateralFacts> {
-    let id = identify_lateral(a, v0)?;
+    lateral_modes_of(a, v0, eigen::eigenvalues(a)?, out)
+}
+
+/// [`lateral_modes_into`] from the eigenvalues of `a` (see [`longitudinal_modes_of`]).
+// Inlined into each case's analysis: its result is built in place (README, Performance).
+#[inline(always)]
+pub fn lateral_modes_of(
+    a: &Mat4,
+    v0: f64,
+    eigenvalues: ([C64; 4], eigen::Method),
+    out: LateralSlots,
+) -> Option<LateralFacts> {
+    let id = identify_lateral(a, v0, eigenvalues)?;
     let (p, dr, [ri, si]) = (id.poles, id.dutch_roll, id.roll_spiral);
     let coupled = p[ri].im != 0.0;
     *out.dutch_roll = id.dutch_roll_mode();
@@ -538,7 +561,7 @@ pub fn lateral_modes_into(a: &Mat4, v0: f64, out: LateralSlots) -> Option<Latera
 /// the other modes, the approximations' modes and |Φ/β|: for root finding on the Dutch-roll
 /// stability boundary, where only this mode is asked for.
 pub fn dutch_roll_mode(a: &Mat4, v0: f64) -> Option<Mode> {
-    Some(identify_lateral(a, v0)?.dutch_roll_mode())
+    Some(identify_lateral(a, v0, eigen::eigenvalues(a)?)?.dutch_roll_mode())
 }
 
 /// The lateral poles and which of them is which mode.
@@ -567,8 +590,11 @@ impl LateralIdentity {
 /// assignment closest to the approximations (Eqs. 4.52, 4.56–4.57), a pair for the Dutch roll.
 // Inlined into each case's analysis: its result is built in place (README, Performance).
 #[inline(always)]
-fn identify_lateral(a: &Mat4, v0: f64) -> Option<LateralIdentity> {
-    let (p, method) = eigen::eigenvalues(a)?;
+fn identify_lateral(
+    a: &Mat4,
+    v0: f64,
+    (p, method): ([C64; 4], eigen::Method),
+) -> Option<LateralIdentity> {
     let dr_a = dutch_roll_approx(a);
     let [roll_a, spiral_a] = roll_spiral_approx(a, v0);
     let p_abs = p.map(abs);
