@@ -942,7 +942,6 @@ pub fn analyze_into(
     let spiral = lateral::spiral_criterion(&ld);
 
     let deg = |x: f64| x.to_degrees();
-    let given_derivatives = given_names(given);
 
     // ---- Warnings: results outside the usual range. Their texts are put together by
     // `handling::cat!` and their numbers written by `handling::Fixed`, as `write!` with
@@ -1302,14 +1301,9 @@ pub fn analyze_into(
     out.turn_eta_deg = deg(turn_eta);
     out.turn_xi_deg = turn.map(|t| deg(t[0]));
     out.turn_zeta_deg = turn.map(|t| deg(t[1]));
-    out.given_derivatives = given_derivatives;
+    given.present_keys_into(&mut out.given_derivatives);
     out.warnings = warnings.into_list();
     Ok(())
-}
-
-/// Names of the derivatives the file gave (the `Some` fields of the given set).
-fn given_names(g: &crate::aircraft::GivenDerivatives) -> Vec<&'static str> {
-    g.present_keys()
 }
 
 /// Given lateral derivatives over a base set (estimates in the same axes).

@@ -257,10 +257,17 @@ macro_rules! section {
 
             /// Keys of the optional inputs that are present.
             pub fn present_keys(&self) -> Vec<&'static str> {
-                #[allow(unused_mut)]
                 let mut out = Vec::new();
-                $( field_present!(out, $key, self.$field, $($mk)+); )*
+                self.present_keys_into(&mut out);
                 out
+            }
+
+            /// [`Self::present_keys`] into `out` (emptied first), which keeps its allocation: the
+            /// study runner's record takes them every case.
+            #[allow(unused_variables)]
+            pub fn present_keys_into(&self, out: &mut Vec<&'static str>) {
+                out.clear();
+                $( field_present!(out, $key, self.$field, $($mk)+); )*
             }
 
             /// Sets one input by its key within the section, `value` in file units.
