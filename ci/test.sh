@@ -6,5 +6,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo test
 BIN="${CARGO_TARGET_DIR:-target}/debug/stabsweep"
+# The documented benchmark command works (one run of each column set, 30 s; a debug build's
+# timings mean nothing) and the profile-guided build script parses.
+bash scripts/bench.sh "$BIN" 1
+bash -n scripts/pgo-build.sh scripts/pgo-rustc
 STABSWEEP_BIN="$BIN" bash ci/python.sh
 STABSWEEP_BIN="$BIN" bash ci/slurm.sh

@@ -32,7 +32,8 @@ grep -q '^columns = "all"' "$tmp/bench_1m_all.toml" || { echo "bench: could not 
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-echo "binary: $bin ($(nproc) cores), $runs runs each, medians"
+if [[ $runs == 1 ]]; then what="1 run each"; else what="$runs runs each, medians"; fi
+echo "binary: $bin ($(nproc) cores), $what"
 printf '%-16s %9s %12s %14s %12s\n' "columns" "wall [s]" "cases/s" "peak RSS [MiB]" "output [MB]"
 for set in default all; do
     study=studies/bench_1m.toml
