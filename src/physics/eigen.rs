@@ -3,11 +3,13 @@
 //! Fast path: the characteristic polynomial (principal minors, without the products of the
 //! state matrices' known zeros and one), its roots in closed form (Ferrari, with the
 //! *largest* real root of the resolvent cubic, which keeps the two quadratic factors real and
-//! well conditioned), two Newton steps on each root. The roots of
+//! well conditioned), up to two Newton steps on each root. The roots of
 //! the two real quadratic factors are exactly real or exactly conjugate. Safe path: when a
-//! root fails the residual check (or anything is not finite) the Schur decomposition of
-//! nalgebra is used instead. Measured speeds are in `../shared/notes/rust-stack.md` and the
-//! benchmark in `benches/`.
+//! root fails the residual check (taken for the roots whose Newton steps did not converge: a
+//! converged root passes it by construction), the roots' sum is not the trace, or anything is
+//! not finite, the Schur decomposition of nalgebra is used instead. A case's two matrices are
+//! solved side by side ([`eigenvalues_pair`]). Measured speeds are in
+//! `../shared/notes/rust-stack.md` and the benchmark in `benches/`.
 
 use nalgebra::{Complex, Matrix4};
 
