@@ -12,7 +12,21 @@
 #
 # Afterwards stabsweep's artefacts in target/release are removed, so that the next
 # `cargo build --release` builds the ordinary binary again.
+#
+# Usage: scripts/pgo-build.sh [--native]
+#   --native  also compile stabsweep's own code for this machine's processor (-C target-cpu=native:
+#             AVX2 and FMA instructions where it has them; Rust does not fuse a·b + c on its own,
+#             so the results stay the same). The binary then runs only on processors like this one.
 set -euo pipefail
+native=
+case ${1:-} in
+    "") ;;
+    --native) native="-Ctarget-cpu=native" ;;
+    *)
+        echo "usage: scripts/pgo-build.sh [--native]" >&2
+        exit 2
+        ;;
+esac
 cd "$(dirname "$0")/.."
 target=${CARGO_TARGET_DIR:-target}
 mkdir -p "$target/pgo"
@@ -37,7 +51,7 @@ trap 'cargo clean --release -p stabsweep --quiet' EXIT
 echo "pgo-build: 1/4 instrumented build" >&2
 rm -rf "$out/profiles" "$out/training"
 cargo clean --release -p stabsweep --quiet
-STABSWEEP_PGO_FLAGS="-Cprofile-generate=$out/profiles" cargo build --release --bin stabsweep
+STABSWEEP_PGO_FLAGS="-Cprofile-generate=$out/profiles $native" cargo build --release --bin stabsweep
 bin=$target/release/stabsweep
 
 echo "pgo-build: 2/4 training runs" >&2
@@ -59,7 +73,7 @@ rm -rf "$out/profiles"
 
 echo "pgo-build: 4/4 optimised build" >&2
 cargo clean --release -p stabsweep --quiet
-STABSWEEP_PGO_FLAGS="-Cprofile-use=$out/stabsweep.profdata" cargo build --release --bin stabsweep
+STABSWEEP_PGO_FLAGS="-Cprofile-use=$out/stabsweep.profdata $native" cargo build --release --bin stabsweep
 cp "$bin" "$out/stabsweep.tmp"
 mv "$out/stabsweep.tmp" "$out/stabsweep"
 echo "pgo-build: $out/stabsweep" >&2
