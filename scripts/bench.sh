@@ -26,9 +26,8 @@ fi
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-sed -e 's/^name = "bench_1m"/name = "bench_1m_all"\ncolumns = "all"/' \
-    -e 's#^aircraft = "aircraft/#aircraft = "'"$PWD"'/studies/aircraft/#' studies/bench_1m.toml >"$tmp/bench_1m_all.toml"
-grep -q '^columns = "all"' "$tmp/bench_1m_all.toml" || { echo "bench: could not derive the all-columns study" >&2; exit 1; }
+source scripts/all-columns-study.sh
+all_columns_study "$tmp/bench_1m_all.toml"
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 

@@ -57,9 +57,8 @@ bin=$target/release/stabsweep
 echo "pgo-build: 2/4 training runs" >&2
 mkdir -p "$out/training"
 all_columns=$out/training/bench_1m_all.toml
-sed -e 's/^name = "bench_1m"/name = "bench_1m_all"\ncolumns = "all"/' \
-    -e 's#^aircraft = "aircraft/#aircraft = "'"$PWD"'/studies/aircraft/#' studies/bench_1m.toml >"$all_columns"
-grep -q '^columns = "all"' "$all_columns" || { echo "pgo-build: could not derive $all_columns" >&2; exit 1; }
+source scripts/all-columns-study.sh
+all_columns_study "$all_columns"
 "$bin" run studies/bench_1m.toml --quiet --no-summary --out "$out/training/bench_1m"
 "$bin" run "$all_columns" --quiet --no-summary --shard 0/4 --out "$out/training/bench_1m_all"
 for study in tail_sizing lateral_map envelope; do

@@ -357,8 +357,9 @@ pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<
     out.lat = inp.lat.model();
     // The modes are identified into the record's own mode fields: built as values and then
     // copied into it, the ten modes (112 bytes each) and their ratings took 4 % of a case's
-    // instructions (cachegrind). A failure (the lateral eigenvalues after the longitudinal
-    // ones) can leave them partly written: the row is then a failed one, which reads none.
+    // instructions (cachegrind). A failure (the lateral modes' eigenvalues or identification
+    // after the longitudinal modes) can leave them partly written: the row is then a failed
+    // one, which reads none.
     let [sp, ph, dr, roll, spiral] = &mut out.modes;
     // Both matrices' eigenvalues side by side (the same values, in less time).
     let [long_poles, lat_poles] = eigen::eigenvalues_pair(&out.long.a, &out.lat.a);
