@@ -27,6 +27,7 @@ pub mod conventions;
 pub mod dynamic_analysis;
 pub mod error;
 pub mod handling;
+pub mod isa;
 pub mod memo;
 pub mod outputs;
 pub mod physics;
