@@ -27,7 +27,6 @@ pub mod conventions;
 pub mod dynamic_analysis;
 pub mod error;
 pub mod handling;
-pub mod isa;
 pub mod memo;
 pub mod outputs;
 pub mod physics;

@@ -675,25 +675,8 @@ struct FloatValues {
 }
 
 impl FloatValues {
-    /// Stages a slice of non-null values and takes their statistics (compiled for x86-64-v3
-    /// too, taken where the processor has it: [`crate::isa`]).
+    /// Stages a slice of non-null values and takes their statistics.
     fn stage(&mut self, values: ScalarBuffer<f64>) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::isa::x86_64_v3() {
-            // SAFETY: the processor has the features (checked).
-            return unsafe { self.stage_v3(values) };
-        }
-        self.stage_inline(values)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma,bmi1,bmi2,lzcnt,movbe,f16c,popcnt")]
-    unsafe fn stage_v3(&mut self, values: ScalarBuffer<f64>) {
-        self.stage_inline(values)
-    }
-
-    #[inline(always)]
-    fn stage_inline(&mut self, values: ScalarBuffer<f64>) {
         // Eight lanes of minimum, maximum and NaN count: vectorised. A comparison with NaN is
         // false, so NaN passes over the extremes as with `f64::min`/`max`, which cost a NaN
         // test and a blend each on SSE2 (one `minpd`/`maxpd` here; their choice between −0 and
@@ -1309,25 +1292,8 @@ fn transpose_bytes(mut r: [u64; 8]) -> [u64; 8] {
 /// Byte-stream split (Parquet's BYTE_STREAM_SPLIT for 8-byte values) of `values` into
 /// `streams`, the eight streams of `n` bytes each, at value position `at`: byte k of every
 /// value, in order, then byte k + 1, …. Eight values at a time ([`transpose_bytes`]), each
-/// stream getting 8 bytes in one store. Compiled for x86-64-v3 too, taken where the processor
-/// has it ([`crate::isa`]).
+/// stream getting 8 bytes in one store.
 fn split_streams(values: &[f64], streams: &mut [u8], n: usize, at: usize) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::isa::x86_64_v3() {
-        // SAFETY: the processor has the features (checked).
-        return unsafe { split_streams_v3(values, streams, n, at) };
-    }
-    split_streams_inline(values, streams, n, at)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma,bmi1,bmi2,lzcnt,movbe,f16c,popcnt")]
-unsafe fn split_streams_v3(values: &[f64], streams: &mut [u8], n: usize, at: usize) {
-    split_streams_inline(values, streams, n, at)
-}
-
-#[inline(always)]
-fn split_streams_inline(values: &[f64], streams: &mut [u8], n: usize, at: usize) {
     debug_assert!(streams.len() == 8 * n && at + values.len() <= n);
     let blocks = values.chunks_exact(8);
     let (rest, whole) = (blocks.remainder(), values.len() / 8);
@@ -1364,73 +1330,19 @@ mod tests {
             })
             .collect();
         let n = values.len();
-        // The baseline version, the one the processor runs and (where it has them) the
-        // x86-64-v3 one.
-        type Split = fn(&[f64], &mut [u8], usize, usize);
-        let mut versions: Vec<Split> = vec![split_streams_inline, split_streams];
-        #[cfg(target_arch = "x86_64")]
-        if crate::isa::x86_64_v3() {
-            // SAFETY: the processor has the features (checked).
-            versions.push(|v, s, n, at| unsafe { split_streams_v3(v, s, n, at) });
-        }
-        for split in versions {
-            let mut out = vec![0u8; 8 * n];
-            split(&values[..13], &mut out, n, 0);
-            split(&values[13..], &mut out, n, 13);
-            for (i, v) in values.iter().enumerate() {
-                for k in 0..8 {
-                    assert_eq!(
-                        out[k * n + i],
-                        v.to_bits().to_le_bytes()[k],
-                        "value {i}, byte {k}"
-                    );
-                }
+        let mut out = vec![0u8; 8 * n];
+        split_streams(&values[..13], &mut out, n, 0);
+        split_streams(&values[13..], &mut out, n, 13);
+        for (i, v) in values.iter().enumerate() {
+            for k in 0..8 {
+                assert_eq!(
+                    out[k * n + i],
+                    v.to_bits().to_le_bytes()[k],
+                    "value {i}, byte {k}"
+                );
             }
-            split(&[], &mut [], 0, 0);
         }
-    }
-
-    /// The staged values' statistics are those of `f64::min`/`max` and a NaN count, in the
-    /// baseline version and in the one the processor runs (x86-64-v3 where it has it).
-    #[test]
-    fn staged_statistics_are_the_same_in_every_version() {
-        let value = |i: usize| match i % 11 {
-            0 => -0.0,
-            1 if i % 3 == 0 => f64::NAN,
-            2 => 0.0,
-            3 => (i as f64).sin() * 1e3,
-            4 if i % 7 == 0 => f64::NEG_INFINITY,
-            5 => -(i as f64) * 1e-300,
-            _ => (i as f64 * 0.37).cos(),
-        };
-        let fresh = || FloatValues {
-            staged: Vec::new(),
-            staged_values: 0,
-            nans: 0,
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
-        };
-        for len in [0, 1, 7, 8, 9, 64, 1000, 4099] {
-            let values: Vec<f64> = (0..len).map(|i| value(i + len)).collect();
-            let (mut baseline, mut chosen) = (fresh(), fresh());
-            // Two slices, so that the statistics carry from one to the next.
-            let half = len / 3;
-            for part in [&values[..half], &values[half..]] {
-                baseline.stage_inline(ScalarBuffer::from(part.to_vec()));
-                chosen.stage(ScalarBuffer::from(part.to_vec()));
-            }
-            let finite = values.iter().filter(|v| !v.is_nan());
-            let min = finite.clone().fold(f64::INFINITY, |a, &b| a.min(b));
-            let max = finite.fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-            for s in [&baseline, &chosen] {
-                // ±0 may come out either way (see `statistics`); compared as numbers.
-                assert!(s.min == min && s.max == max, "{len}: {} {}", s.min, s.max);
-                assert_eq!(s.nans, values.iter().filter(|v| v.is_nan()).count() as u64);
-                assert_eq!(s.staged_values, len);
-            }
-            assert_eq!(baseline.min.to_bits(), chosen.min.to_bits(), "{len}");
-            assert_eq!(baseline.max.to_bits(), chosen.max.to_bits(), "{len}");
-        }
+        split_streams(&[], &mut [], 0, 0);
     }
 
     use arrow_array::{ArrayRef, StringArray, UInt8Array};
