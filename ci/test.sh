@@ -7,8 +7,10 @@ cd "$(dirname "$0")/.."
 cargo test
 BIN="${CARGO_TARGET_DIR:-target}/debug/stabsweep"
 # The documented benchmark command works (one run of each column set, 30 s; a debug build's
-# timings mean nothing) and the profile-guided build script parses.
+# timings mean nothing), so does the comparison of builds (on a small study), and the
+# profile-guided build script parses.
 bash scripts/bench.sh "$BIN" 1
+bash scripts/compare.sh -n 1 -s studies/tail_sizing.toml "$BIN" "$BIN"
 for script in scripts/pgo-build.sh scripts/pgo-rustc scripts/all-columns-study.sh scripts/compare.sh; do bash -n "$script"; done
 STABSWEEP_BIN="$BIN" bash ci/python.sh
 STABSWEEP_BIN="$BIN" bash ci/slurm.sh

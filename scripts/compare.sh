@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Two or more builds side by side (README, Performance): this machine's speed drifts by up to
 # 2× within the hour, so builds timed one after the other do not compare. Runs bench_1m (or
-# STUDY) with each binary in turn, RUNS rounds, the order reversed every other round, and
-# prints each binary's median wall time and CPU time (user + system), and the median over the
-# rounds of its CPU and wall time divided by the first binary's in the same round.
+# STUDY) with each binary in turn (after one untimed run of each), RUNS rounds, the order
+# reversed every other round, and prints each binary's median wall time and CPU time (user +
+# system), and the median over the rounds of its CPU and wall time divided by the first
+# binary's in the same round.
 #
 # Usage: scripts/compare.sh [-n RUNS] [-t THREADS] [-s STUDY | -a] BINARY BINARY...
 #   -n RUNS     rounds, default 9
@@ -41,6 +42,10 @@ fi
 [[ -f $study ]] || { echo "compare: no study file $study" >&2; exit 2; }
 
 bins=("$@")
+# One untimed run of each first: a binary's first run reads its file from disk.
+for bin in "${bins[@]}"; do
+    "$bin" run "$study" --quiet --no-summary --force --threads "$threads" --out "$tmp/out" >/dev/null
+done
 # One line per run: round, binary index, wall, user and system time [s].
 for round in $(seq "$runs"); do
     order=$(seq 0 $((${#bins[@]} - 1)))
