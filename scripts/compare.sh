@@ -12,23 +12,29 @@
 #   -s STUDY    study file, default studies/bench_1m.toml
 #   -a          bench_1m with every column (`columns = "all"`)
 set -euo pipefail
+caller=$PWD
 cd "$(dirname "$0")/.."
 runs=9 threads=0 study=studies/bench_1m.toml all=
 while getopts "n:t:s:a" opt; do
     case $opt in
         n) runs=$OPTARG ;;
         t) threads=$OPTARG ;;
-        s) study=$OPTARG ;;
+        s) study=$OPTARG; [[ $study == /* ]] || study=$caller/$study ;;
         a) all=1 ;;
         *) echo "usage: scripts/compare.sh [-n RUNS] [-t THREADS] [-s STUDY | -a] BINARY BINARY..." >&2; exit 2 ;;
     esac
 done
 shift $((OPTIND - 1))
+[[ -z $all || $study == studies/bench_1m.toml ]] || { echo "compare: give -s STUDY or -a, not both" >&2; exit 2; }
 [[ $# -ge 2 ]] || { echo "compare: give two or more binaries (the first is the reference)" >&2; exit 2; }
 [[ $runs =~ ^[1-9][0-9]*$ ]] || { echo "compare: RUNS (-n) must be a whole number ≥ 1, not '$runs'" >&2; exit 2; }
 [[ $threads =~ ^[0-9]+$ ]] || { echo "compare: THREADS (-t) must be a whole number, not '$threads'" >&2; exit 2; }
+# Paths as the caller gave them, from the caller's folder (the script runs from the root).
+bins=()
 for bin in "$@"; do
+    [[ $bin == /* ]] || bin=$caller/$bin
     [[ -x $bin ]] || { echo "compare: $bin is not an executable file" >&2; exit 2; }
+    bins+=("$bin")
 done
 [[ -x /usr/bin/time ]] || { echo "compare: needs GNU time (Debian: apt-get install time)" >&2; exit 2; }
 
@@ -41,7 +47,6 @@ if [[ -n $all ]]; then
 fi
 [[ -f $study ]] || { echo "compare: no study file $study" >&2; exit 2; }
 
-bins=("$@")
 # One untimed run of each first: a binary's first run reads its file from disk.
 for bin in "${bins[@]}"; do
     "$bin" run "$study" --quiet --no-summary --force --threads "$threads" --out "$tmp/out" >/dev/null
@@ -58,7 +63,9 @@ for round in $(seq "$runs"); do
     done
 done
 echo "study: $study, $runs rounds, threads: $threads (0: all cores)"
-awk -v n="${#bins[@]}" -v names="${bins[*]}" '
+# A ratio is taken over the rounds whose first binary took a measurable time (`time` counts
+# hundredths of a second).
+awk -v n="${#bins[@]}" -v names="$*" '
     function median(a, k,   i, j, t) {
         for (i = 2; i <= k; i++) for (j = i; j > 1 && a[j - 1] > a[j]; j--) { t = a[j]; a[j] = a[j - 1]; a[j - 1] = t }
         return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2
@@ -68,10 +75,14 @@ awk -v n="${#bins[@]}" -v names="${bins[*]}" '
     END {
         printf "%-3s %10s %9s %16s %17s  %s\n", "", "wall [s]", "CPU [s]", "CPU / first", "wall / first", "binary"
         for (i = 0; i < n; i++) {
+            kc = 0; kw = 0
             for (r = 1; r <= rounds; r++) {
                 w[r] = wall[i, r]; c[r] = cpu[i, r]
-                cr[r] = cpu[i, r] / cpu[0, r]; wr[r] = wall[i, r] / wall[0, r]
+                if (cpu[0, r] > 0) cr[++kc] = cpu[i, r] / cpu[0, r]
+                if (wall[0, r] > 0) wr[++kw] = wall[i, r] / wall[0, r]
             }
-            printf "%-3d %10.3f %9.3f %16.4f %17.4f  %s\n", i, median(w, rounds), median(c, rounds), median(cr, rounds), median(wr, rounds), name[i]
+            rc = kc ? sprintf("%.4f", median(cr, kc)) : "-"
+            rw = kw ? sprintf("%.4f", median(wr, kw)) : "-"
+            printf "%-3d %10.3f %9.3f %16s %17s  %s\n", i, median(w, rounds), median(c, rounds), rc, rw, name[i]
         }
     }' "$tmp/runs"
