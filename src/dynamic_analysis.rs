@@ -471,6 +471,9 @@ fn mode_keys() -> &'static [Vec<String>] {
     })
 }
 
+/// The level reason of a mode not rated (its identity is ambiguous).
+pub const NOT_RATED: &str = "not rated: mode identity ambiguous";
+
 /// A level reason, formatted only when a serializer asks for the text (`collect_str`).
 struct LazyReason<'a>(Option<&'a Rating>);
 
@@ -478,7 +481,7 @@ impl Serialize for LazyReason<'_> {
     fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
         match self.0 {
             Some(r) => ser.collect_str(&r.reason),
-            None => ser.serialize_str("not rated: mode identity ambiguous"),
+            None => ser.serialize_str(NOT_RATED),
         }
     }
 }

@@ -345,14 +345,26 @@ enum Slot {
     Text(usize),
 }
 
+/// How a text output column is read: its text, or the reason its text is made from.
+enum TextOf {
+    Text(Text),
+    Word(Word),
+    Reason(ReasonOf),
+}
+
 /// Collects rows of a chunk into Arrow arrays: the fixed columns, the axis values, and every
 /// output column through its typed accessor ([`super::fields`]), grouped by type so that a row
 /// is one call and one push per column.
+///
+/// The text columns (status, reason and the text outputs) are collected dictionary-coded
+/// ([`TextColumn`]), so the batches' schema has `Dictionary(UInt32, Utf8)` where the table's
+/// has `Utf8`; the part writer takes either ([`super::part_writer::PartWriter::write`]).
 pub struct Rows {
+    /// The batches' schema: the table's, with the collected text columns' type.
     schema: Arc<Schema>,
     case_id: UInt64Builder,
-    status: StringBuilder,
-    reason: StringBuilder,
+    status: TextColumn,
+    reason: TextColumn,
     /// (study axis index, builder) of every stored axis (the partition axis is not stored).
     axes: Vec<(usize, AxisBuilder)>,
     /// Computed number columns, through their function.
@@ -362,14 +374,14 @@ pub struct Rows {
     tile: RecordTile,
     levels: Vec<(Level, UInt8Builder)>,
     bools: Vec<(Flag, BooleanBuilder)>,
-    texts: Vec<(Text, StringBuilder)>,
+    texts: Vec<(TextOf, TextColumn)>,
     slots: Vec<Slot>,
-    scratch: String,
     /// Rows per batch: the builders are made again at this capacity after each batch.
     capacity: usize,
 }
 
-use super::fields::{Flag, Level, Num, RecordTile, StoredNum, Text};
+use super::fields::{Flag, Level, Num, ReasonOf, RecordTile, StoredNum, Text, Word};
+use super::texts::TextColumn;
 use arrow_buffer::NullBufferBuilder;
 
 impl Rows {
@@ -386,8 +398,8 @@ impl Rows {
         let mut rows = Rows {
             schema,
             case_id: UInt64Builder::with_capacity(capacity),
-            status: StringBuilder::with_capacity(capacity, capacity * 2),
-            reason: StringBuilder::with_capacity(capacity, capacity),
+            status: TextColumn::new(capacity),
+            reason: TextColumn::new(capacity),
             axes: Vec::new(),
             nums: Vec::new(),
             plain: Vec::new(),
@@ -396,7 +408,6 @@ impl Rows {
             bools: Vec::new(),
             texts: Vec::new(),
             slots: vec![Slot::CaseId, Slot::Status, Slot::Reason],
-            scratch: String::new(),
             capacity,
         };
         let stored_axes = (0..n_axes).filter(|i| Some(*i) != skip_axis);
@@ -437,8 +448,18 @@ impl Rows {
                     Slot::Bool(rows.bools.len() - 1)
                 }
                 (Getter::Text(f), DataType::Utf8) => {
-                    let b = StringBuilder::with_capacity(capacity, capacity * 8);
-                    rows.texts.push((f, b));
+                    rows.texts
+                        .push((TextOf::Text(f), TextColumn::new(capacity)));
+                    Slot::Text(rows.texts.len() - 1)
+                }
+                (Getter::Word(f), DataType::Utf8) => {
+                    rows.texts
+                        .push((TextOf::Word(f), TextColumn::new(capacity)));
+                    Slot::Text(rows.texts.len() - 1)
+                }
+                (Getter::Reason(f), DataType::Utf8) => {
+                    rows.texts
+                        .push((TextOf::Reason(f), TextColumn::new(capacity)));
                     Slot::Text(rows.texts.len() - 1)
                 }
                 (_, dt) => {
@@ -450,6 +471,21 @@ impl Rows {
             };
             rows.slots.push(slot);
         }
+        // The batches' schema: the text columns as they are collected.
+        let fields = rows.schema.fields().iter().zip(&rows.slots);
+        let fields: Vec<Field> = fields
+            .map(|(field, slot)| match slot {
+                Slot::Status | Slot::Reason | Slot::Text(_) => field
+                    .as_ref()
+                    .clone()
+                    .with_data_type(super::texts::collected_type()),
+                _ => field.as_ref().clone(),
+            })
+            .collect();
+        rows.schema = Arc::new(Schema::new_with_metadata(
+            fields,
+            rows.schema.metadata().clone(),
+        ));
         Ok(rows)
     }
 
@@ -457,7 +493,7 @@ impl Rows {
     pub fn push(
         &mut self,
         case_id: u64,
-        status: &str,
+        status: &'static str,
         reason: Option<&str>,
         axes: &[&AxisValue],
         analysis: Option<&Analysis>,
@@ -477,7 +513,7 @@ impl Rows {
     pub fn push_record(
         &mut self,
         case_id: u64,
-        status: &str,
+        status: &'static str,
         reason: Option<&str>,
         axes: &[&AxisValue],
         ok: bool,
@@ -491,14 +527,17 @@ impl Rows {
     fn append(
         &mut self,
         case_id: u64,
-        status: &str,
+        status: &'static str,
         reason: Option<&str>,
         axes: &[&AxisValue],
         full: bool,
     ) {
         self.case_id.append_value(case_id);
-        self.status.append_value(status);
-        self.reason.append_option(reason);
+        self.status.push_static(status);
+        match reason {
+            Some(reason) => self.reason.push_str(reason),
+            None => self.reason.push_null(),
+        }
         for (axis, b) in &mut self.axes {
             match (b, axes.get(*axis)) {
                 (AxisBuilder::F64(b), Some(AxisValue::Number(x))) => b.append_value(*x),
@@ -519,9 +558,17 @@ impl Rows {
                     b.append_value(f(a));
                 }
                 for (f, b) in &mut self.texts {
-                    self.scratch.clear();
-                    f(a, &mut self.scratch);
-                    b.append_value(&self.scratch);
+                    match f {
+                        TextOf::Text(f) => b.push_with(|s| f(a, s)),
+                        TextOf::Word(f) => b.push_static(f(a)),
+                        TextOf::Reason(f) => match f(a) {
+                            Some(r) => match r.text_key() {
+                                Some(key) => b.push_keyed(key, |s| crate::memo::reason_text(r, s)),
+                                None => b.push_with(|s| r.put(s)),
+                            },
+                            None => b.push_static(crate::dynamic_analysis::NOT_RATED),
+                        },
+                    }
                 }
             }
             None => {
@@ -535,7 +582,7 @@ impl Rows {
                     b.append_null();
                 }
                 for (_, b) in &mut self.texts {
-                    b.append_null();
+                    b.push_null();
                 }
             }
         }
@@ -569,20 +616,16 @@ impl Rows {
         fn renew<B>(b: &mut B, fresh: B) -> B {
             std::mem::replace(b, fresh)
         }
-        let arrays: Vec<ArrayRef> = self
+        let arrays = self
             .slots
             .iter()
-            .map(|slot| -> ArrayRef {
-                match *slot {
+            .map(|slot| -> Result<ArrayRef, arrow_schema::ArrowError> {
+                Ok(match *slot {
                     Slot::CaseId => {
                         Arc::new(renew(&mut self.case_id, UInt64Builder::with_capacity(n)).finish())
                     }
-                    Slot::Status => Arc::new(
-                        renew(&mut self.status, StringBuilder::with_capacity(n, n * 2)).finish(),
-                    ),
-                    Slot::Reason => Arc::new(
-                        renew(&mut self.reason, StringBuilder::with_capacity(n, n)).finish(),
-                    ),
+                    Slot::Status => Arc::new(self.status.finish(n)?),
+                    Slot::Reason => Arc::new(self.reason.finish(n)?),
                     Slot::Axis(k) => match &mut self.axes[k].1 {
                         AxisBuilder::F64(b) => {
                             Arc::new(renew(b, Float64Builder::with_capacity(n)).finish())
@@ -606,16 +649,10 @@ impl Rows {
                     Slot::Bool(k) => Arc::new(
                         renew(&mut self.bools[k].1, BooleanBuilder::with_capacity(n)).finish(),
                     ),
-                    Slot::Text(k) => {
-                        // As many bytes as this batch took (warnings run to hundreds a row):
-                        // grown by doubling, the value buffer was copied on every growth.
-                        let bytes = self.texts[k].1.values_slice().len();
-                        let fresh = StringBuilder::with_capacity(n, (bytes + bytes / 8).max(n * 8));
-                        Arc::new(renew(&mut self.texts[k].1, fresh).finish())
-                    }
-                }
+                    Slot::Text(k) => Arc::new(self.texts[k].1.finish(n)?),
+                })
             })
-            .collect();
+            .collect::<Result<Vec<ArrayRef>, _>>()?;
         RecordBatch::try_new(self.schema.clone(), arrays)
     }
 }

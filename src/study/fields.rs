@@ -165,6 +165,11 @@ pub type Level = Box<dyn Fn(&Analysis) -> Option<u8> + Send + Sync>;
 pub type Flag = Box<dyn Fn(&Analysis) -> bool + Send + Sync>;
 /// Appends a text column's value to the buffer (the record has no null texts).
 pub type Text = Box<dyn Fn(&Analysis, &mut String) + Send + Sync>;
+/// Reads a text column whose texts are the program's own (a name, a method): one of a few.
+pub type Word = fn(&Analysis) -> &'static str;
+/// Reads the reason of a level-reason column: `None` for a mode left unrated, whose text is
+/// [`crate::dynamic_analysis::NOT_RATED`]. Collected by the reason's key, not by its text ([`super::texts`]).
+pub type ReasonOf = Box<dyn Fn(&Analysis) -> Option<&crate::handling::Reason> + Send + Sync>;
 
 /// Reads one column's value of a record.
 pub enum Getter {
@@ -172,6 +177,8 @@ pub enum Getter {
     Level(Level),
     Bool(Flag),
     Text(Text),
+    Word(Word),
+    Reason(ReasonOf),
 }
 
 /// The number fields of [`Analysis`] itself and of its flattened lateral derivatives.
@@ -211,11 +218,7 @@ fn number(name: &str) -> Option<Getter> {
 /// The chapter-4 scalars that are not a mode's (`DynamicsColumns`).
 fn dynamics_scalar(name: &str) -> Option<Getter> {
     let flag = |f: fn(&Analysis) -> bool| Some(Getter::Bool(Box::new(f)));
-    let text = |f: fn(&Analysis) -> &str| {
-        Some(Getter::Text(Box::new(move |a, s: &mut String| {
-            s.push_str(f(a))
-        })))
-    };
+    let word = |f: Word| Some(Getter::Word(f));
     match name {
         "roll_time_constant_approx" => {
             Some(Getter::Num(stored!(dynamics.roll_time_constant_approx)))
@@ -227,10 +230,10 @@ fn dynamics_scalar(name: &str) -> Option<Getter> {
         "sp_damping_cs25_ok" => flag(|a| a.dynamics.sp_damping_cs25_ok),
         "sp_damping_mil9490_ok" => flag(|a| a.dynamics.sp_damping_mil9490_ok),
         "level_overall" => Some(Getter::Level(Box::new(|a| Some(a.dynamics.level_overall)))),
-        "flight_category" => text(|a| a.dynamics.flight_category.as_str()),
-        "aircraft_class" => text(|a| a.dynamics.aircraft_class.as_str()),
-        "eigen_method_long" => text(|a| a.dynamics.eigen_method_long),
-        "eigen_method_lat" => text(|a| a.dynamics.eigen_method_lat),
+        "flight_category" => word(|a| a.dynamics.flight_category.as_str()),
+        "aircraft_class" => word(|a| a.dynamics.aircraft_class.as_str()),
+        "eigen_method_long" => word(|a| a.dynamics.eigen_method_long),
+        "eigen_method_lat" => word(|a| a.dynamics.eigen_method_lat),
         "given_derivatives" => Some(Getter::Text(Box::new(|a, s| join(&a.given_derivatives, s)))),
         "warnings" => Some(Getter::Text(Box::new(|a, s| join(&a.warnings, s)))),
         _ => None,
@@ -316,11 +319,8 @@ fn mode(name: &str) -> Option<Getter> {
         "level" => Some(Getter::Level(Box::new(move |a| {
             a.dynamics.modes[m].rating.as_ref().map(|r| r.level)
         }))),
-        "level_reason" => Some(Getter::Text(Box::new(move |a, s| {
-            match &a.dynamics.modes[m].rating {
-                Some(r) => crate::memo::reason_text(&r.reason, s),
-                None => s.push_str("not rated: mode identity ambiguous"),
-            }
+        "level_reason" => Some(Getter::Reason(Box::new(move |a| {
+            a.dynamics.modes[m].rating.as_ref().map(|r| &r.reason)
         }))),
         _ => None,
     }

@@ -6,5 +6,6 @@ pub mod finalize;
 pub mod part_writer;
 pub mod runner;
 pub mod spec;
+pub mod texts;
 
 pub use spec::Study;

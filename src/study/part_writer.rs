@@ -33,7 +33,11 @@
 //! value equal to the one before is not hashed, and the extremes are taken over the distinct
 //! values at the close. Its pages are also bounded by bytes only, not by 20,000 rows.
 
-use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt8Array};
+use arrow_array::cast::AsArray;
+use arrow_array::types::UInt32Type;
+use arrow_array::{
+    Array, ArrayRef, DictionaryArray, Float64Array, RecordBatch, StringArray, UInt8Array,
+};
 use arrow_buffer::ScalarBuffer;
 use arrow_schema::{DataType, SchemaRef};
 use bytes::Bytes;
@@ -237,10 +241,14 @@ impl<W: Write + Send> PartWriter<W> {
                         any.downcast_ref(),
                         any.downcast_ref(),
                         any.downcast_ref(),
+                        any.downcast_ref(),
                     ) {
-                        (Some(Slot::Float(f)), Some(values), _, _) => f.push(values),
-                        (Some(Slot::Small(f)), _, Some(values), _) => f.push(values),
-                        (Some(Slot::Text(f)), _, _, Some(values)) => f.push(values),
+                        (Some(Slot::Float(f)), Some(values), _, _, _) => f.push(values),
+                        (Some(Slot::Small(f)), _, Some(values), _, _) => f.push(values),
+                        (Some(Slot::Text(f)), _, _, Some(values), _) => f.push(values),
+                        (Some(Slot::Text(f)), _, _, _, Some(values)) => {
+                            f.push_dictionary(values)?
+                        }
                         _ => {
                             return Err(ParquetError::General(format!(
                                 "column {} is not of the type it was declared",
@@ -250,7 +258,12 @@ impl<W: Write + Send> PartWriter<W> {
                     }
                     continue;
                 }
-                for leaf in compute_leaves(field, array)? {
+                // A text column collected dictionary-coded, for the crate's writer: as text.
+                let plain = match (field.data_type(), array.as_any().downcast_ref()) {
+                    (DataType::Utf8, Some(dictionary)) => Some(plain_text(dictionary)?),
+                    _ => None,
+                };
+                for leaf in compute_leaves(field, plain.as_ref().unwrap_or(array))? {
                     let Some(Slot::Arrow(w)) = slots.next() else {
                         return Err(ParquetError::General(format!(
                             "column {} has more leaves than the schema",
@@ -902,6 +915,8 @@ struct TextValues {
     plain_max: Option<Vec<u8>>,
     /// Bytes of every value (the chunk's unencoded byte-array size).
     value_bytes: i64,
+    /// A dictionary-coded batch's distinct texts' indices in `dictionary`, once known.
+    translation: Vec<Option<u32>>,
     /// Most bytes of a min or max in the statistics (the properties' truncation).
     truncate: Option<usize>,
 }
@@ -923,6 +938,7 @@ impl TextChunk {
                 plain_min: None,
                 plain_max: None,
                 value_bytes: 0,
+                translation: Vec::new(),
                 truncate: props.statistics_truncate_length(),
             },
         }
@@ -937,6 +953,57 @@ impl TextChunk {
                 }
             });
     }
+
+    /// As [`TextChunk::push`] for texts collected dictionary-coded (the runner's batches,
+    /// [`crate::study::texts`]): each of the batch's distinct texts is looked up in the
+    /// chunk's dictionary once, when it first comes, so the dictionary has the same texts in
+    /// the same order as from the same rows as plain strings.
+    fn push_dictionary(&mut self, array: &DictionaryArray<UInt32Type>) -> Result<()> {
+        let texts = array.values().as_string_opt::<i32>().ok_or_else(|| {
+            ParquetError::General("a text column's dictionary is not of texts".into())
+        })?;
+        let (keys, v) = (array.keys().values(), &mut self.values);
+        // Each distinct text's chunk index, once known (the buffer kept from batch to batch).
+        let mut chunk_index = std::mem::take(&mut v.translation);
+        chunk_index.clear();
+        chunk_index.resize(texts.len(), None);
+        let offsets = texts.value_offsets();
+        self.pages
+            .push_rows(array.len(), array.keys().nulls(), |start, len| {
+                // A valid row's key is a distinct text's (checked by `DictionaryArray`).
+                let rows = &keys[start..start + len];
+                if v.plain.is_some() {
+                    for &k in rows {
+                        v.push(texts.value(k as usize).as_bytes());
+                    }
+                    return;
+                }
+                v.indices.reserve(len);
+                for &k in rows {
+                    let k = k as usize;
+                    v.value_bytes += i64::from(offsets[k + 1] - offsets[k]);
+                    let index = match chunk_index[k] {
+                        Some(index) => index,
+                        None => *chunk_index[k].insert(v.intern(texts.value(k).as_bytes())),
+                    };
+                    v.indices.push(index);
+                }
+            });
+        v.translation = chunk_index;
+        Ok(())
+    }
+}
+
+/// The rows of a text column collected dictionary-coded, as plain text.
+fn plain_text(array: &DictionaryArray<UInt32Type>) -> Result<ArrayRef> {
+    let texts = array.values().as_string_opt::<i32>().ok_or_else(|| {
+        ParquetError::General("a text column's dictionary is not of texts".into())
+    })?;
+    let rows = array
+        .keys()
+        .iter()
+        .map(|k| k.map(|k| texts.value(k as usize)));
+    Ok(std::sync::Arc::new(rows.collect::<StringArray>()))
 }
 
 impl TextValues {
@@ -1608,6 +1675,68 @@ mod tests {
             assert!(
                 fell_back,
                 "a text chunk goes on PLAIN after its dictionary's limit"
+            );
+        }
+    }
+
+    /// `batch`'s text columns collected dictionary-coded, as the runner collects them.
+    fn dictionary_coded(batch: &RecordBatch) -> RecordBatch {
+        let mut fields = Vec::new();
+        let mut columns: Vec<ArrayRef> = Vec::new();
+        for (field, column) in batch.schema().fields().iter().zip(batch.columns()) {
+            match column.as_string_opt::<i32>() {
+                Some(texts) => {
+                    let mut c = crate::study::texts::TextColumn::new(texts.len());
+                    for t in texts {
+                        match t {
+                            Some(t) => c.push_str(t),
+                            None => c.push_null(),
+                        }
+                    }
+                    let collected = crate::study::texts::collected_type();
+                    fields.push(field.as_ref().clone().with_data_type(collected));
+                    columns.push(Arc::new(c.finish(texts.len()).unwrap()));
+                }
+                None => {
+                    fields.push(field.as_ref().clone());
+                    columns.push(column.clone());
+                }
+            }
+        }
+        RecordBatch::try_new(Arc::new(Schema::new(fields)), columns).unwrap()
+    }
+
+    /// Texts collected dictionary-coded give the same file, byte for byte, as the same texts
+    /// as plain strings: encoded here (with batches split across row groups and a dictionary
+    /// that outgrows its limit) and by the crate (writer version 2: no text column is encoded
+    /// here, they are handed to it as plain text).
+    #[test]
+    fn dictionary_coded_texts_write_the_same_file() {
+        let version_2 = WriterProperties::builder()
+            .set_writer_version(WriterVersion::PARQUET_2_0)
+            .set_max_row_group_row_count(Some(1_700))
+            .build();
+        for (props, here) in [
+            (props(1 << 20, 5_000), 15),
+            (props(4_096, 1_700), 15),
+            (props(64, 100_000), 15),
+            (version_2, 0),
+        ] {
+            let batches: Vec<RecordBatch> =
+                (0..4).map(|k| batch(k, 1_000 + 337 * k as usize)).collect();
+            let mut plain = PartWriter::try_new(Vec::new(), schema(), props.clone()).unwrap();
+            let mut coded = PartWriter::try_new(Vec::new(), schema(), props).unwrap();
+            assert_eq!(coded.fast.iter().filter(|f| f.is_some()).count(), here);
+            for b in &batches {
+                plain.write(b).unwrap();
+                coded.write(&dictionary_coded(b)).unwrap();
+            }
+            let (plain, coded) = (plain.into_inner().unwrap(), coded.into_inner().unwrap());
+            assert!(plain == coded, "{here} columns encoded here");
+            let (pb, _) = read(coded);
+            assert_eq!(
+                pb.iter().map(|b| b.num_rows()).sum::<usize>(),
+                4 * 1_000 + 337 * 6
             );
         }
     }

@@ -451,7 +451,9 @@ fn analyses_select_result_groups() {
 /// speed (so that optional values are both present and null), every column of `columns = "all"`.
 #[test]
 fn collector_columns_equal_the_serialized_record() {
-    use arrow_array::{BooleanArray, UInt8Array};
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::UInt32Type;
+    use arrow_array::{BooleanArray, DictionaryArray, UInt8Array};
     use stabsweep::study::columns::{Rows, arrow_schema, columns};
     let study = stabsweep::study::Study::parse(
         "[study]\nname = \"c\"\naircraft = \"a300.toml\"\ncolumns = \"all\"\n\
@@ -534,9 +536,12 @@ fn collector_columns_equal_the_serialized_record() {
                 serde_json::json!(x.value(r))
             } else if let Some(x) = arr.as_any().downcast_ref::<BooleanArray>() {
                 serde_json::json!(x.value(r))
+            } else if let Some(x) = arr.as_any().downcast_ref::<DictionaryArray<UInt32Type>>() {
+                // Texts are collected dictionary-coded: the row's index into the batch's texts.
+                let texts = x.values().as_string::<i32>();
+                serde_json::json!(texts.value(x.keys().value(r) as usize))
             } else {
-                let x = arr.as_any().downcast_ref::<StringArray>().unwrap();
-                serde_json::json!(x.value(r))
+                panic!("column {} is of type {}", c.name, arr.data_type());
             };
             values += 1;
             let expected = match expected {
