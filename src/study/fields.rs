@@ -168,7 +168,8 @@ pub type Text = Box<dyn Fn(&Analysis, &mut String) + Send + Sync>;
 /// Reads a text column whose texts are the program's own (a name, a method): one of a few.
 pub type Word = fn(&Analysis) -> &'static str;
 /// Reads the reason of a level-reason column: `None` for a mode left unrated, whose text is
-/// [`crate::dynamic_analysis::NOT_RATED`]. Collected by the reason's key, not by its text ([`super::texts`]).
+/// [`crate::dynamic_analysis::NOT_RATED`]. Collected by the reason's key, not by its text
+/// ([`super::texts`]).
 pub type ReasonOf = Box<dyn Fn(&Analysis) -> Option<&crate::handling::Reason> + Send + Sync>;
 
 /// Reads one column's value of a record.

@@ -6,8 +6,8 @@
 //! plain strings, each row's text was copied twice (from the reasons' memo into a scratch
 //! string, then into the string array) and hashed and compared again by the part writer
 //! (with every column, about a tenth of a run for the 13 text columns, perf). Here a row is
-//! one index, found by the reason's key ([`ReasonKey`], eight words) or by the text's bytes;
-//! the part writer turns the batch's indices into its chunk's by one lookup per distinct text
+//! one index, found by the reason's key ([`ReasonKey`], eight words), by the address of one of
+//! the program's own `'static` texts, or by the text's bytes; the part writer turns the batch's indices into its chunk's by one lookup per distinct text
 //! ([`super::part_writer`]). The file is the same byte for byte: a chunk's dictionary still
 //! holds its texts in the order they first came, and a text is the same bytes either way.
 
