@@ -249,6 +249,19 @@ impl std::fmt::Display for Short {
 /// string, the same text (two copies of one literal only miss).
 pub type ReasonKey = [u64; 8];
 
+/// The hash of a reason's key: its words folded, so that neighbouring values fall apart.
+pub fn reason_key_hash(key: &ReasonKey) -> u64 {
+    key.iter().fold(0u64, |h, &w| {
+        (h.rotate_left(23) ^ w).wrapping_mul(0x9e37_79b9_7f4a_7c15)
+    })
+}
+
+/// Whether two reasons' keys are equal, word by word without a call to `bcmp` (a tenth of a
+/// memo lookup's time).
+pub fn same_reason_key(a: &ReasonKey, b: &ReasonKey) -> bool {
+    a.iter().zip(b).fold(0, |d, (x, y)| d | (x ^ y)) == 0
+}
+
 impl Reason {
     /// The key of this reason's text; `None` when its value is not written by the fast path
     /// of [`Fixed`] (those are formatted every time).

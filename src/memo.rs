@@ -205,23 +205,22 @@ thread_local! {
 /// [`Reason::text_key`]: formatting the five level reasons of a row with every column was a
 /// tenth of such a run (perf), and neighbouring cases mostly repeat them.
 pub fn reason_text(reason: &Reason, out: &mut String) {
-    let Some(key) = reason.text_key() else {
-        reason.put(out);
-        return;
-    };
-    let hash = key.iter().fold(0u64, |h, &w| {
-        (h.rotate_left(23) ^ w).wrapping_mul(0x9e37_79b9_7f4a_7c15)
-    });
+    match reason.text_key() {
+        Some(key) => keyed_reason_text(reason, key, out),
+        None => reason.put(out),
+    }
+}
+
+/// [`reason_text`] of a reason whose [`Reason::text_key`] is `key`, already taken.
+pub fn keyed_reason_text(reason: &Reason, key: ReasonKey, out: &mut String) {
+    let hash = crate::handling::reason_key_hash(&key);
     let slot = (hash >> (64 - REASON_SLOTS.trailing_zeros())) as usize;
     REASONS.with_borrow_mut(|table| {
         if table.is_empty() {
             table.resize(REASON_SLOTS, None);
         }
         match &mut table[slot] {
-            // Word by word, without a call to `bcmp` (a tenth of the lookup's time).
-            Some((k, text)) if k.iter().zip(&key).fold(0, |d, (a, b)| d | (a ^ b)) == 0 => {
-                out.push_str(text)
-            }
+            Some((k, text)) if crate::handling::same_reason_key(k, &key) => out.push_str(text),
             entry => {
                 let start = out.len();
                 reason.put(out);

@@ -563,7 +563,9 @@ impl Rows {
                         TextOf::Word(f) => b.push_static(f(a)),
                         TextOf::Reason(f) => match f(a) {
                             Some(r) => match r.text_key() {
-                                Some(key) => b.push_keyed(key, |s| crate::memo::reason_text(r, s)),
+                                Some(key) => {
+                                    b.push_keyed(key, |s| crate::memo::keyed_reason_text(r, key, s))
+                                }
                                 None => b.push_with(|s| r.put(s)),
                             },
                             None => b.push_static(crate::dynamic_analysis::NOT_RATED),

@@ -959,9 +959,7 @@ impl TextChunk {
     /// chunk's dictionary once, when it first comes, so the dictionary has the same texts in
     /// the same order as from the same rows as plain strings.
     fn push_dictionary(&mut self, array: &DictionaryArray<UInt32Type>) -> Result<()> {
-        let texts = array.values().as_string_opt::<i32>().ok_or_else(|| {
-            ParquetError::General("a text column's dictionary is not of texts".into())
-        })?;
+        let texts = dictionary_texts(array)?;
         let (keys, v) = (array.keys().values(), &mut self.values);
         // Each distinct text's chunk index, once known (the buffer kept from batch to batch).
         let mut chunk_index = std::mem::take(&mut v.translation);
@@ -994,11 +992,17 @@ impl TextChunk {
     }
 }
 
+/// The distinct texts of a text column collected dictionary-coded.
+fn dictionary_texts(array: &DictionaryArray<UInt32Type>) -> Result<&StringArray> {
+    array
+        .values()
+        .as_string_opt::<i32>()
+        .ok_or_else(|| ParquetError::General("a text column's dictionary is not of texts".into()))
+}
+
 /// The rows of a text column collected dictionary-coded, as plain text.
 fn plain_text(array: &DictionaryArray<UInt32Type>) -> Result<ArrayRef> {
-    let texts = array.values().as_string_opt::<i32>().ok_or_else(|| {
-        ParquetError::General("a text column's dictionary is not of texts".into())
-    })?;
+    let texts = dictionary_texts(array)?;
     let rows = array
         .keys()
         .iter()

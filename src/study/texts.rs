@@ -11,7 +11,7 @@
 //! ([`super::part_writer`]). The file is the same byte for byte: a chunk's dictionary still
 //! holds its texts in the order they first came, and a text is the same bytes either way.
 
-use crate::handling::ReasonKey;
+use crate::handling::{ReasonKey, reason_key_hash, same_reason_key};
 use arrow_array::types::UInt32Type;
 use arrow_array::{DictionaryArray, StringArray, UInt32Array};
 use arrow_buffer::{BooleanBufferBuilder, NullBuffer, OffsetBuffer, ScalarBuffer};
@@ -48,23 +48,11 @@ pub struct TextColumn {
     scratch: String,
 }
 
-/// The hash of a reason's key: the words folded (as [`crate::memo::reason_text`] hashes it).
-fn key_hash(key: &ReasonKey) -> u64 {
-    key.iter().fold(0u64, |h, &w| {
-        (h.rotate_left(23) ^ w).wrapping_mul(0x9e37_79b9_7f4a_7c15)
-    })
-}
-
 /// The bytes of distinct text `k`: from the end of the one before to its own end.
 fn text<'a>(bytes: &'a [u8], ends: &[i32], k: u32) -> &'a [u8] {
     let k = k as usize;
     let start = if k == 0 { 0 } else { ends[k - 1] as usize };
     &bytes[start..ends[k] as usize]
-}
-
-/// Whether two keys are equal, word by word without a call to `bcmp`.
-fn same_key(a: &ReasonKey, b: &ReasonKey) -> bool {
-    a.iter().zip(b).fold(0, |d, (x, y)| d | (x ^ y)) == 0
 }
 
 impl TextColumn {
@@ -145,36 +133,39 @@ impl TextColumn {
         self.push_index(k);
     }
 
-    /// Appends a row whose text `write` appends to an empty string.
-    pub fn push_with(&mut self, write: impl FnOnce(&mut String)) {
+    /// The index of the text that `write` appends to an empty string.
+    fn intern_written(&mut self, write: impl FnOnce(&mut String)) -> u32 {
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.clear();
         write(&mut scratch);
-        self.push_str(&scratch);
+        let k = self.intern(scratch.as_bytes());
         self.scratch = scratch;
+        k
+    }
+
+    /// Appends a row whose text `write` appends to an empty string.
+    pub fn push_with(&mut self, write: impl FnOnce(&mut String)) {
+        let k = self.intern_written(write);
+        self.push_index(k);
     }
 
     /// Appends a row whose text is that of a reason with `key` (equal keys, equal texts),
     /// written by `write` only when the key is new to the batch.
     pub fn push_keyed(&mut self, key: ReasonKey, write: impl FnOnce(&mut String)) {
         if let Some((last, k)) = &self.last_key
-            && same_key(last, &key)
+            && same_reason_key(last, &key)
         {
             let k = *k;
             self.push_index(k);
             return;
         }
-        let hash = key_hash(&key);
-        let k = match self.by_key.find(hash, |(k, _)| same_key(k, &key)) {
+        let hash = reason_key_hash(&key);
+        let k = match self.by_key.find(hash, |(k, _)| same_reason_key(k, &key)) {
             Some(&(_, k)) => k,
             None => {
-                let mut scratch = std::mem::take(&mut self.scratch);
-                scratch.clear();
-                write(&mut scratch);
-                let k = self.intern(scratch.as_bytes());
-                self.scratch = scratch;
+                let k = self.intern_written(write);
                 self.by_key
-                    .insert_unique(hash, (key, k), |(key, _)| key_hash(key));
+                    .insert_unique(hash, (key, k), |(key, _)| reason_key_hash(key));
                 k
             }
         };
