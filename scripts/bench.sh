@@ -2,8 +2,16 @@
 # The end-to-end throughput benchmark (README, Performance): studies/bench_1m.toml, 1,000,000
 # cases, all analyses, on all cores, once with the default columns and once with every column
 # (the same study with `columns = "all"`); the median wall time, cases/s and peak RSS of RUNS
-# runs each, and the size written. The time of writing the same tables alone is measured by
-# `cargo bench --bench case -- write_rows`.
+# runs each, and the size written. Then the write alone, two ways:
+#   in run       the share of the workers' time spent writing the part files (encoding,
+#                compression, writes), from the runs' manifest.json (`write_seconds` of
+#                `compute_seconds`), and the end-to-end time as a multiple of that share;
+#   write alone  the wall time of writing the same table alone, median of RUNS runs with
+#                `--time-write` (every case analysed into memory first, then the part files
+#                written from it), and the end-to-end wall time as a multiple of it. On this
+#                virtual machine the write alone is slower than the same write in a run: the
+#                held table takes the memory pages the page cache would reuse, and the files'
+#                pages come new from the host (README, Performance).
 #
 # Usage: scripts/bench.sh [BINARY] [RUNS]
 #   BINARY  default target/release/stabsweep (built when missing); target/pgo/stabsweep is the
@@ -33,21 +41,33 @@ median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] 
 
 if [[ $runs == 1 ]]; then what="1 run each"; else what="$runs runs each, medians"; fi
 echo "binary: $bin ($(nproc) cores), $what"
-printf '%-16s %9s %12s %14s %12s\n' "columns" "wall [s]" "cases/s" "peak RSS [MiB]" "output [MB]"
+printf '%-8s %8s %9s %10s %9s %12s %11s %11s %10s\n' "columns" "wall [s]" "cases/s" "peak [MiB]" "output MB" "write in run" "e2e ÷ that" "write alone" "e2e ÷ that"
 for set in default all; do
     study=studies/bench_1m.toml
     [[ $set == all ]] && study=$tmp/bench_1m_all.toml
     : >"$tmp/walls"
     : >"$tmp/rss"
+    : >"$tmp/shares"
+    : >"$tmp/writes"
     for _ in $(seq "$runs"); do
         /usr/bin/time -f '%e %M' -o "$tmp/time" "$bin" run "$study" --quiet --no-summary --force --out "$tmp/out" >/dev/null
         read -r wall rss_kib <"$tmp/time"
         echo "$wall" >>"$tmp/walls"
         echo "$rss_kib" >>"$tmp/rss"
+        # manifest.json is pretty-printed, one key a line.
+        awk -F': *' '/"compute_seconds"/ { c = $2 + 0 } /"write_seconds"/ { w = $2 + 0 }
+            END { if (c > 0) print w / c }' "$tmp/out/manifest.json" >>"$tmp/shares"
     done
+    size=$(du -sb "$tmp/out" | cut -f1)
+    for _ in $(seq "$runs"); do
+        "$bin" run "$study" --quiet --no-summary --force --time-write --out "$tmp/out" >"$tmp/said"
+        sed -n 's/^write alone: \([0-9.]*\) s.*/\1/p' "$tmp/said" >>"$tmp/writes"
+    done
+    [[ -s $tmp/writes ]] || { echo "bench: no 'write alone' line from $bin run --time-write" >&2; exit 1; }
     wall=$(median <"$tmp/walls")
     rss=$(median <"$tmp/rss")
-    size=$(du -sb "$tmp/out" | cut -f1)
-    awk -v s="$set" -v w="$wall" -v r="$rss" -v b="$size" \
-        'BEGIN { printf "%-16s %9.2f %12.0f %14.1f %12.1f\n", s, w, 1e6 / w, r / 1024, b / 1e6 }'
+    share=$(median <"$tmp/shares")
+    write=$(median <"$tmp/writes")
+    awk -v s="$set" -v w="$wall" -v r="$rss" -v b="$size" -v f="$share" -v x="$write" \
+        'BEGIN { printf "%-8s %8.2f %9.0f %10.1f %9.1f %11.1f%% %10.2fx %9.2f s %9.2fx\n", s, w, 1e6 / w, r / 1024, b / 1e6, 100 * f, 1 / f, x, w / x }'
 done

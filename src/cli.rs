@@ -66,6 +66,11 @@ pub enum Command {
         /// Do not compute the summaries and pictures after the run
         #[arg(long)]
         no_summary: bool,
+        /// Benchmark: analyse every case into memory first, then write the part files from
+        /// it (the same files), and print the time of the write alone. Holds the whole table
+        /// in memory (refused beyond half the memory available)
+        #[arg(long)]
+        time_write: bool,
     },
     /// Last step of a sharded run: check that every shard and chunk in OUT_DIR is complete
     /// (chunk records, part files with their row counts, nothing temporary) and write the
@@ -221,6 +226,7 @@ pub fn run(cli: Cli) -> Result<()> {
             force,
             quiet,
             no_summary,
+            time_write,
         } => run_study(
             &study,
             out,
@@ -230,6 +236,7 @@ pub fn run(cli: Cli) -> Result<()> {
             force,
             quiet,
             !no_summary,
+            time_write,
         ),
         Command::Check { study } => check_study(&study),
         Command::Simulate {
@@ -553,6 +560,7 @@ fn run_study(
     force: bool,
     quiet: bool,
     summaries: bool,
+    time_write: bool,
 ) -> Result<()> {
     use crate::study::runner::{Progress, RunOptions, run};
     let shard = parse_shard(shard)?;
@@ -569,6 +577,7 @@ fn run_study(
         } else {
             Progress::Auto
         },
+        time_write,
     };
     let s = run(
         &ls.study,
@@ -601,6 +610,14 @@ fn run_study(
         s.chunks_run,
         s.chunks_skipped
     );
+    if let Some(p) = s.phases {
+        println!(
+            "write alone: {:.3} s, after {:.3} s analysing and collecting the cases into {:.1} MB of Arrow batches",
+            p.write_seconds,
+            p.compute_seconds,
+            p.table_bytes as f64 / 1e6
+        );
+    }
     match s.manifest {
         Some(m) => {
             println!("complete: {}", m.display());

@@ -40,6 +40,8 @@ struct ChunkRecord {
     by_status: BTreeMap<String, u64>,
     files: Vec<(String, u64)>,
     seconds: f64,
+    #[serde(default)]
+    write_seconds: f64,
 }
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
@@ -240,6 +242,7 @@ pub fn finalize_with(out: &Path, shards: Option<u64>) -> Result<FinalizeReport> 
         "by_status": by_status,
         "shards": shards_doc,
         "compute_seconds": records.iter().map(|r| r.seconds).sum::<f64>(),
+        "write_seconds": records.iter().map(|r| r.write_seconds).sum::<f64>(),
         "last_run_seconds": prev("last_run_seconds").unwrap_or(serde_json::Value::Null),
         "partition_by": study.partition_by.map(|p| study.axes[p].column()),
         "files": files,
@@ -499,6 +502,7 @@ linspace = [90.0, 200.0, 70]
             resume: true,
             force: false,
             progress: Progress::Quiet,
+            time_write: false,
         };
         run(study, STUDY, ac, t, &opts).unwrap();
     }

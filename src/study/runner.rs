@@ -44,6 +44,22 @@ pub struct RunOptions {
     pub resume: bool,
     pub force: bool,
     pub progress: Progress,
+    /// Benchmark of the write alone (`--time-write`): every case is analysed and collected
+    /// into Arrow batches held in memory first, then the part files are written from them, the
+    /// same files as a streaming run's; [`RunSummary::phases`] times the two phases.
+    pub time_write: bool,
+}
+
+/// The two phases of a run with [`RunOptions::time_write`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Phases {
+    /// Wall seconds of analysing and collecting every case into Arrow batches.
+    pub compute_seconds: f64,
+    /// Wall seconds of writing those batches as the part files (encoding, compression, the
+    /// files' writes and renames, the chunks' markers): the write alone.
+    pub write_seconds: f64,
+    /// Bytes of the Arrow batches held between the phases.
+    pub table_bytes: u64,
 }
 
 /// What a run did.
@@ -57,6 +73,8 @@ pub struct RunSummary {
     /// The study is complete (manifest written).
     pub complete: bool,
     pub manifest: Option<PathBuf>,
+    /// With [`RunOptions::time_write`].
+    pub phases: Option<Phases>,
 }
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
@@ -321,7 +339,22 @@ struct ChunkRecord {
     rows: u64,
     by_status: BTreeMap<String, u64>,
     files: Vec<(String, u64)>,
+    /// Thread seconds of the whole chunk.
     seconds: f64,
+    /// Of those, the seconds of writing the part files ([`Part::write_seconds`]; 0 in chunk
+    /// records of versions before it).
+    #[serde(default)]
+    write_seconds: f64,
+}
+
+impl Shared<'_> {
+    /// `r`, and the other chunks told to stop if it failed.
+    fn stopping_on_error<T>(&self, r: Result<T>) -> Result<T> {
+        if r.is_err() {
+            self.stop.store(true, Ordering::Relaxed);
+        }
+        r
+    }
 }
 
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -491,24 +524,29 @@ pub fn sample_cost(
     })
 }
 
-/// One open part file of a chunk (one per partition value).
+/// One part file of a chunk (one per partition value). It is open from the chunk's first case
+/// of its partition, its batches written as they fill; or, when the run times the write alone
+/// ([`RunOptions::time_write`]), its batches are held in memory and the file is made and
+/// written by [`Part::finish`].
 struct Part {
     rows: Rows,
-    writer: PartWriter<std::fs::File>,
+    /// `None` while the batches are held.
+    writer: Option<PartWriter<std::fs::File>>,
+    held: Vec<arrow_array::RecordBatch>,
     tmp: PathBuf,
     path: PathBuf,
     written: u64,
     /// Rows per encoded batch.
     batch_rows: usize,
+    /// Seconds spent making, writing, closing and renaming the file: the batches' encoding,
+    /// compression and writes, not their collection.
+    write_seconds: f64,
 }
 
 impl Part {
-    fn open(sh: &Shared, dir: PathBuf, chunk: u64) -> Result<Part> {
-        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    fn open(sh: &Shared, dir: PathBuf, chunk: u64, hold: bool) -> Result<Part> {
         let name = format!("part-{chunk:06}.parquet");
         let tmp = dir.join(format!(".{name}.tmp"));
-        let file = std::fs::File::create(&tmp).map_err(io(&tmp))?;
-        let writer = part_writer(file, sh.schema.clone(), sh.props.clone()).map_err(pq(&tmp))?;
         let rows = Rows::new(
             &sh.cols,
             sh.schema.clone(),
@@ -517,14 +555,34 @@ impl Part {
             batch_rows(sh.cols.len()),
         )
         .map_err(Error::Domain)?;
-        Ok(Part {
+        let mut part = Part {
             rows,
-            writer,
+            writer: None,
+            held: Vec::new(),
             tmp,
             path: dir.join(name),
             written: 0,
             batch_rows: batch_rows(sh.cols.len()),
-        })
+            write_seconds: 0.0,
+        };
+        if !hold {
+            part.create(sh)?;
+        }
+        Ok(part)
+    }
+
+    /// Makes the temporary file and its writer.
+    fn create(&mut self, sh: &Shared) -> Result<()> {
+        let t0 = Instant::now();
+        if let Some(dir) = self.tmp.parent() {
+            std::fs::create_dir_all(dir).map_err(io(dir))?;
+        }
+        let file = std::fs::File::create(&self.tmp).map_err(io(&self.tmp))?;
+        let writer =
+            part_writer(file, sh.schema.clone(), sh.props.clone()).map_err(pq(&self.tmp))?;
+        self.writer = Some(writer);
+        self.write_seconds += t0.elapsed().as_secs_f64();
+        Ok(())
     }
 
     fn flush(&mut self) -> Result<()> {
@@ -536,20 +594,62 @@ impl Part {
             .finish()
             .map_err(|e| Error::Domain(format!("building {}: {e}", self.path.display())))?;
         self.written += batch.num_rows() as u64;
-        self.writer.write(&batch).map_err(pq(&self.tmp))
+        match &mut self.writer {
+            Some(w) => {
+                let t0 = Instant::now();
+                w.write(&batch).map_err(pq(&self.tmp))?;
+                self.write_seconds += t0.elapsed().as_secs_f64();
+            }
+            None => self.held.push(batch),
+        }
+        Ok(())
     }
 
-    /// Writes the rest, closes the file and gives it its final name.
-    fn finish(mut self) -> Result<(PathBuf, u64)> {
+    /// Bytes of the Arrow batches held.
+    fn held_bytes(&self) -> u64 {
+        (self.held.iter())
+            .map(|b| b.get_array_memory_size() as u64)
+            .sum()
+    }
+
+    /// Writes the rest (the held batches, when they were held: the file is made now), closes
+    /// the file and gives it its final name; returns its path, its rows and
+    /// [`Part::write_seconds`].
+    fn finish(mut self, sh: &Shared) -> Result<(PathBuf, u64, f64)> {
         self.flush()?;
+        if self.writer.is_none() {
+            self.create(sh)?;
+        }
+        let t0 = Instant::now();
+        let mut writer = self.writer.take().expect("made above");
+        for batch in std::mem::take(&mut self.held) {
+            writer.write(&batch).map_err(pq(&self.tmp))?;
+        }
         // The footer and the writer's last buffered bytes (an error here is the disk's).
-        self.writer.into_inner().map_err(pq(&self.tmp))?;
+        writer.into_inner().map_err(pq(&self.tmp))?;
         std::fs::rename(&self.tmp, &self.path).map_err(io(&self.path))?;
-        Ok((self.path, self.written))
+        let seconds = self.write_seconds + t0.elapsed().as_secs_f64();
+        Ok((self.path, self.written, seconds))
     }
 }
 
+/// A chunk's cases analysed and collected: its parts, still to be finished ([`close_chunk`]).
+struct ComputedChunk {
+    chunk: u64,
+    rows: u64,
+    parts: BTreeMap<usize, Part>,
+    counts: [u64; STATUSES.len()],
+    seconds: f64,
+}
+
+/// Runs one chunk: its cases analysed and written, its part files renamed, its marker.
 fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
+    close_chunk(sh, compute_chunk(sh, chunk, false)?)
+}
+
+/// Analyses and collects a chunk's cases into its parts (one per partition value), each
+/// part's batches written as they fill or, with `hold`, kept in memory.
+fn compute_chunk(sh: &Shared, chunk: u64, hold: bool) -> Result<ComputedChunk> {
     let t0 = Instant::now();
     let study = sh.study;
     let first = chunk * study.chunk_size;
@@ -581,7 +681,7 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
                     }
                     None => sh.out.join("results"),
                 };
-                e.insert(Part::open(sh, dir, chunk)?)
+                e.insert(Part::open(sh, dir, chunk, hold)?)
             }
         };
         let status = w.collect(
@@ -601,9 +701,23 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
         }
     }
     sh.done.fetch_add((last - first) % 4096, Ordering::Relaxed);
+    Ok(ComputedChunk {
+        chunk,
+        rows: last - first,
+        parts,
+        counts,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Finishes a computed chunk's part files ([`Part::finish`]) and writes its marker.
+fn close_chunk(sh: &Shared, c: ComputedChunk) -> Result<ChunkRecord> {
+    let t0 = Instant::now();
     let mut files = Vec::new();
-    for (_, part) in parts {
-        let (path, n) = part.finish()?;
+    let mut write_seconds = 0.0;
+    for (_, part) in c.parts {
+        let (path, n, seconds) = part.finish(sh)?;
+        write_seconds += seconds;
         let rel = path
             .strip_prefix(sh.out)
             .unwrap_or(&path)
@@ -613,18 +727,19 @@ fn run_chunk(sh: &Shared, chunk: u64) -> Result<ChunkRecord> {
     }
     let by_status: BTreeMap<String, u64> = STATUSES
         .iter()
-        .zip(counts)
+        .zip(c.counts)
         .filter(|(_, n)| *n > 0)
         .map(|(s, n)| (s.to_string(), n))
         .collect();
     let rec = ChunkRecord {
-        chunk,
-        rows: last - first,
+        chunk: c.chunk,
+        rows: c.rows,
         by_status,
         files,
-        seconds: t0.elapsed().as_secs_f64(),
+        seconds: c.seconds + t0.elapsed().as_secs_f64(),
+        write_seconds,
     };
-    let marker = sh.out.join("_chunks").join(format!("{chunk:06}.json"));
+    let marker = sh.out.join("_chunks").join(format!("{:06}.json", c.chunk));
     write_atomic(
         &marker,
         serde_json::to_string(&rec).unwrap_or_default().as_bytes(),
@@ -802,6 +917,10 @@ pub fn run(
         .build()
         .map_err(|e| Error::Domain(format!("thread pool: {e}")))?;
 
+    if opts.time_write {
+        check_table_fits(&shared.schema, todo_cases)?;
+    }
+    let phases = std::sync::Mutex::new(None);
     let finished = AtomicBool::new(false);
     let results: Result<Vec<ChunkRecord>> = std::thread::scope(|scope| {
         let reporter = (opts.progress == Progress::Auto).then(|| {
@@ -809,22 +928,36 @@ pub fn run(
             let finished = &finished;
             scope.spawn(move || report_progress(shared, finished, todo_cases))
         });
+        // One chunk a job. Left to itself, rayon splits the list only as deep as there are
+        // threads (16 chunks on two cores: four runs of four chunks), and a thread that has
+        // finished its runs finds nothing to steal while the other still has chunks ahead
+        // of it: bench_1m's chunks differ in cost by their CG range, and one core idled
+        // for the last 0.27 s of a 1.76 s run (strace).
         let r = pool.install(|| {
-            // One chunk a job. Left to itself, rayon splits the list only as deep as there are
-            // threads (16 chunks on two cores: four runs of four chunks), and a thread that has
-            // finished its runs finds nothing to steal while the other still has chunks ahead
-            // of it: bench_1m's chunks differ in cost by their CG range, and one core idled
-            // for the last 0.27 s of a 1.76 s run (strace).
-            todo.par_iter()
-                .with_max_len(1)
-                .map(|&c| {
-                    let r = run_chunk(&shared, c);
-                    if r.is_err() {
-                        shared.stop.store(true, Ordering::Relaxed);
-                    }
-                    r
-                })
-                .collect::<Result<Vec<_>>>()
+            if !opts.time_write {
+                return (todo.par_iter().with_max_len(1))
+                    .map(|&c| shared.stopping_on_error(run_chunk(&shared, c)))
+                    .collect::<Result<Vec<_>>>();
+            }
+            let t_compute = Instant::now();
+            let computed = (todo.par_iter().with_max_len(1))
+                .map(|&c| shared.stopping_on_error(compute_chunk(&shared, c, true)))
+                .collect::<Result<Vec<_>>>()?;
+            let compute_seconds = t_compute.elapsed().as_secs_f64();
+            let table_bytes = (computed.iter())
+                .flat_map(|c| c.parts.values())
+                .map(Part::held_bytes)
+                .sum();
+            let t_write = Instant::now();
+            let records = (computed.into_par_iter().with_max_len(1))
+                .map(|c| shared.stopping_on_error(close_chunk(&shared, c)))
+                .collect::<Result<Vec<_>>>()?;
+            *phases.lock().unwrap_or_else(|e| e.into_inner()) = Some(Phases {
+                compute_seconds,
+                write_seconds: t_write.elapsed().as_secs_f64(),
+                table_bytes,
+            });
+            Ok(records)
         });
         finished.store(true, Ordering::Relaxed);
         if let Some(h) = reporter {
@@ -837,6 +970,7 @@ pub fn run(
         cases: todo_cases,
         chunks_run: records.len() as u64,
         chunks_skipped: skip.len() as u64,
+        phases: phases.into_inner().unwrap_or_else(|e| e.into_inner()),
         ..Default::default()
     };
     for r in &records {
@@ -885,6 +1019,7 @@ pub fn run(
             "by_status": by_status,
             "shards": { "count": sn, "last_run": si },
             "compute_seconds": all.iter().map(|r| r.seconds).sum::<f64>(),
+            "write_seconds": all.iter().map(|r| r.write_seconds).sum::<f64>(),
             "last_run_seconds": summary.seconds,
             "partition_by": study.partition_by.map(|p| study.axes[p].column()),
             "files": files,
@@ -899,6 +1034,32 @@ pub fn run(
         summary.manifest = Some(manifest_path);
     }
     Ok(summary)
+}
+
+/// Refuses a run with [`RunOptions::time_write`] whose Arrow batches would take more than half
+/// the memory available (`MemAvailable` of `/proc/meminfo`; no check where it cannot be read).
+fn check_table_fits(schema: &arrow_schema::Schema, cases: u64) -> Result<()> {
+    // A row's bytes: each fixed-width value, four for a text (its index into the batch's
+    // distinct texts, or its offset), plus a bit of validity.
+    let row_bytes: f64 = (schema.fields().iter())
+        .map(|f| f.data_type().primitive_width().unwrap_or(4) as f64 + 0.125)
+        .sum();
+    let needed = row_bytes * cases as f64;
+    let available = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
+        let line = t.lines().find(|l| l.starts_with("MemAvailable:"))?;
+        let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kib * 1024.0)
+    });
+    match available {
+        Some(avail) if needed > avail / 2.0 => Err(Error::Domain(format!(
+            "--time-write holds the whole table in memory: about {:.1} GiB for {cases} cases, \
+             more than half of the {:.1} GiB available; run it on fewer cases (e.g. \
+             studies/bench_1m.toml) or without --time-write",
+            needed / 1_073_741_824.0,
+            avail / 1_073_741_824.0
+        ))),
+        _ => Ok(()),
+    }
 }
 
 fn report_progress(sh: &Shared, finished: &AtomicBool, total: u64) {
@@ -1028,6 +1189,26 @@ values = [150.0, 280.0, 200.0, 120.0, 300.0, 230.0, 180.0, 100.0, 160.0, 210.0,
                     cols[c].name
                 );
             }
+        }
+    }
+
+    /// `--time-write` is refused, naming the flag and the memory, for a table larger than
+    /// half the memory available, and taken for one that fits.
+    #[test]
+    fn time_write_refuses_a_table_larger_than_the_memory() {
+        let study = Study::parse(
+            "[study]\nname = \"t\"\naircraft = \"a.toml\"\ncolumns = \"all\"\n",
+            "t.toml",
+        )
+        .unwrap();
+        let schema = arrow_schema(&columns(&study).unwrap(), HashMap::new());
+        assert!(check_table_fits(&schema, 1_000).is_ok());
+        if std::fs::read_to_string("/proc/meminfo").is_ok_and(|t| t.contains("MemAvailable:")) {
+            let e = check_table_fits(&schema, 1 << 40).unwrap_err().to_string();
+            assert!(
+                e.contains("--time-write") && e.contains("GiB available"),
+                "{e}"
+            );
         }
     }
 

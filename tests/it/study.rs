@@ -304,6 +304,83 @@ fn partitioned_output_uses_hive_folders() {
     assert_eq!(read_rows(&out.join("results")).len(), 16 * 16 * 3);
 }
 
+/// `--time-write` (every case into memory first, then the part files written from it) writes
+/// the same files as a streaming run, byte for byte: every column in one chunk of two batches
+/// (2,048 rows each), and partitioned (4 chunks of 16 parts). It says how long the write alone
+/// took; both runs' manifests time the write.
+#[test]
+fn time_write_writes_the_same_files_and_times_the_write() {
+    let dir = temp_dir("time-write");
+    let all_in_one_chunk = "columns = \"all\"\nchunk_size = 4096";
+    for (name, extra) in [
+        ("plain", all_in_one_chunk),
+        ("hive", "partition_by = \"flight.speed\""),
+    ] {
+        let study = write_study(&dir.join(name), 16, extra);
+        let s = study.to_str().unwrap();
+        let (streamed, held) = (dir.join(name).join("streamed"), dir.join(name).join("held"));
+        let r = run(&["run", s, "--out", streamed.to_str().unwrap(), "--quiet"]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert!(!String::from_utf8_lossy(&r.stdout).contains("write alone"));
+        let r = run(&[
+            "run",
+            s,
+            "--out",
+            held.to_str().unwrap(),
+            "--quiet",
+            "--no-summary",
+            "--time-write",
+        ]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let said = String::from_utf8_lossy(&r.stdout);
+        let line = said
+            .lines()
+            .find(|l| l.starts_with("write alone: "))
+            .unwrap_or_else(|| panic!("no write-alone line in {said}"));
+        let seconds: f64 = line["write alone: ".len()..]
+            .split(' ')
+            .next()
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("{line}"));
+        assert!(
+            seconds > 0.0 && line.contains("MB of Arrow batches"),
+            "{line}"
+        );
+        let files = parquet_files(&streamed.join("results"));
+        assert_eq!(files.len(), if name == "plain" { 1 } else { 4 * 16 });
+        assert_eq!(files.len(), parquet_files(&held.join("results")).len());
+        for f in files {
+            let rel = f.strip_prefix(&streamed).unwrap();
+            assert!(
+                std::fs::read(&f).unwrap() == std::fs::read(held.join(rel)).unwrap(),
+                "{name}: {} differs",
+                rel.display()
+            );
+        }
+        for out in [&streamed, &held] {
+            let m: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap())
+                    .unwrap();
+            let (all, write) = (
+                m["compute_seconds"].as_f64().unwrap(),
+                m["write_seconds"].as_f64().unwrap(),
+            );
+            assert!(
+                0.0 < write && write < all,
+                "{}: {write} of {all} s",
+                out.display()
+            );
+            assert_eq!(m["by_status"], {
+                let s: serde_json::Value = serde_json::from_str(
+                    &std::fs::read_to_string(streamed.join("manifest.json")).unwrap(),
+                )
+                .unwrap();
+                s["by_status"].clone()
+            });
+        }
+    }
+}
+
 #[test]
 fn bad_studies_and_folders_give_clear_errors() {
     let dir = temp_dir("bad");
