@@ -50,6 +50,9 @@ for set in default all; do
     : >"$tmp/shares"
     : >"$tmp/writes"
     for _ in $(seq "$runs"); do
+        # The last run's output is removed outside the timed run (a run into a new folder
+        # deletes nothing; removing every column's 685 MB took 0.05–0.1 s).
+        rm -rf "$tmp/out"
         /usr/bin/time -f '%e %M' -o "$tmp/time" "$bin" run "$study" --quiet --no-summary --force --out "$tmp/out" >/dev/null
         read -r wall rss_kib <"$tmp/time"
         echo "$wall" >>"$tmp/walls"
@@ -60,6 +63,7 @@ for set in default all; do
     done
     size=$(du -sb "$tmp/out" | cut -f1)
     for _ in $(seq "$runs"); do
+        rm -rf "$tmp/out"
         "$bin" run "$study" --quiet --no-summary --force --time-write --out "$tmp/out" >"$tmp/said"
         sed -n 's/^write alone: \([0-9.]*\) s.*/\1/p' "$tmp/said" >>"$tmp/writes"
     done

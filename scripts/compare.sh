@@ -56,6 +56,7 @@ for round in $(seq "$runs"); do
     order=$(seq 0 $((${#bins[@]} - 1)))
     (( round % 2 == 0 )) && order=$(echo "$order" | tac)
     for i in $order; do
+        rm -rf "$tmp/out" # outside the timed run: a run into a new folder deletes nothing
         /usr/bin/time -f '%e %U %S' -o "$tmp/time" "${bins[$i]}" run "$study" --quiet --no-summary \
             --force --threads "$threads" --out "$tmp/out" >/dev/null
         read -r wall user sys <"$tmp/time"
