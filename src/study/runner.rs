@@ -823,6 +823,12 @@ pub fn run(
     opts: &RunOptions,
 ) -> Result<RunSummary> {
     let t0 = Instant::now();
+    if opts.time_write {
+        // Before anything in the output folder is touched (or removed by --force).
+        let cols = columns(study).map_err(Error::Domain)?;
+        let cases = study.case_count().div_ceil(opts.shard.1.max(1));
+        check_table_fits(&arrow_schema(&cols, HashMap::new()), cases)?;
+    }
     let out = opts.out.as_path();
     let hash = study_hash(study_text, aircraft_text);
     let manifest_path = out.join("manifest.json");
@@ -917,9 +923,6 @@ pub fn run(
         .build()
         .map_err(|e| Error::Domain(format!("thread pool: {e}")))?;
 
-    if opts.time_write {
-        check_table_fits(&shared.schema, todo_cases)?;
-    }
     let phases = std::sync::Mutex::new(None);
     let finished = AtomicBool::new(false);
     let results: Result<Vec<ChunkRecord>> = std::thread::scope(|scope| {
