@@ -379,6 +379,38 @@ fn time_write_writes_the_same_files_and_times_the_write() {
             });
         }
     }
+    // A table far beyond the memory (1e10 cases, the most a study may have: 3.7 TiB) is
+    // refused before the output folder is touched, even with --force.
+    let kept = dir.join("plain").join("streamed");
+    let huge = dir.join("huge.toml");
+    std::fs::write(
+        &huge,
+        format!(
+            "[study]\nname = \"huge\"\naircraft = \"{}\"\n\
+             [[axis]]\npath = \"cg.x_over_mac\"\nlinspace = [0.1, 0.45, 10000]\n\
+             [[axis]]\npath = \"horizontal_tail.volume_ratio\"\nlinspace = [0.6, 1.5, 10000]\n\
+             [[axis]]\npath = \"flight.speed\"\nlinspace = [90.0, 230.0, 100]\n",
+            aircraft_path("a300.toml").display()
+        ),
+    )
+    .unwrap();
+    let r = run(&[
+        "run",
+        huge.to_str().unwrap(),
+        "--out",
+        kept.to_str().unwrap(),
+        "--force",
+        "--time-write",
+    ]);
+    let said = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        !r.status.success() && said.contains("--time-write") && said.contains("GiB"),
+        "{said}"
+    );
+    assert!(
+        kept.join("manifest.json").exists(),
+        "the last result was removed"
+    );
 }
 
 #[test]
