@@ -8,7 +8,7 @@
 //! the shard(s) and chunk(s) to run again.
 
 use super::columns::SCHEMA_VERSION;
-use super::runner::study_hash;
+use super::runner::{ChunkRecord, study_hash};
 use super::spec::Study;
 use crate::error::{Error, Result};
 use parquet::file::reader::{FileReader, SerializedFileReader};
@@ -30,18 +30,6 @@ pub struct FinalizeReport {
     pub shards: Option<u64>,
     /// A manifest was already there (written by the shard that finished last) and was replaced.
     pub replaced: bool,
-}
-
-/// One chunk record, as the runner writes it to `_chunks/<chunk>.json`.
-#[derive(serde::Deserialize)]
-struct ChunkRecord {
-    chunk: u64,
-    rows: u64,
-    by_status: BTreeMap<String, u64>,
-    files: Vec<(String, u64)>,
-    seconds: f64,
-    #[serde(default)]
-    write_seconds: f64,
 }
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {

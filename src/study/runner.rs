@@ -333,18 +333,20 @@ struct Shared<'a> {
     warnings: bool,
 }
 
+/// One chunk's record, `_chunks/<chunk>.json`: written when its part files are complete, read
+/// by `--resume`, the manifest and `finalize`.
 #[derive(serde::Serialize, serde::Deserialize, Default, Clone)]
-struct ChunkRecord {
-    chunk: u64,
-    rows: u64,
-    by_status: BTreeMap<String, u64>,
-    files: Vec<(String, u64)>,
+pub(crate) struct ChunkRecord {
+    pub(crate) chunk: u64,
+    pub(crate) rows: u64,
+    pub(crate) by_status: BTreeMap<String, u64>,
+    pub(crate) files: Vec<(String, u64)>,
     /// Thread seconds of the whole chunk.
-    seconds: f64,
+    pub(crate) seconds: f64,
     /// Of those, the seconds of writing the part files ([`Part::write_seconds`]; 0 in chunk
     /// records of versions before it).
     #[serde(default)]
-    write_seconds: f64,
+    pub(crate) write_seconds: f64,
 }
 
 impl Shared<'_> {
@@ -923,9 +925,8 @@ pub fn run(
         .build()
         .map_err(|e| Error::Domain(format!("thread pool: {e}")))?;
 
-    let phases = std::sync::Mutex::new(None);
     let finished = AtomicBool::new(false);
-    let results: Result<Vec<ChunkRecord>> = std::thread::scope(|scope| {
+    let results: Result<(Vec<ChunkRecord>, Option<Phases>)> = std::thread::scope(|scope| {
         let reporter = (opts.progress == Progress::Auto).then(|| {
             let shared = &shared;
             let finished = &finished;
@@ -938,9 +939,10 @@ pub fn run(
         // for the last 0.27 s of a 1.76 s run (strace).
         let r = pool.install(|| {
             if !opts.time_write {
-                return (todo.par_iter().with_max_len(1))
+                let records = (todo.par_iter().with_max_len(1))
                     .map(|&c| shared.stopping_on_error(run_chunk(&shared, c)))
-                    .collect::<Result<Vec<_>>>();
+                    .collect::<Result<Vec<_>>>()?;
+                return Ok((records, None));
             }
             let t_compute = Instant::now();
             let computed = (todo.par_iter().with_max_len(1))
@@ -955,12 +957,12 @@ pub fn run(
             let records = (computed.into_par_iter().with_max_len(1))
                 .map(|c| shared.stopping_on_error(close_chunk(&shared, c)))
                 .collect::<Result<Vec<_>>>()?;
-            *phases.lock().unwrap_or_else(|e| e.into_inner()) = Some(Phases {
+            let phases = Phases {
                 compute_seconds,
                 write_seconds: t_write.elapsed().as_secs_f64(),
                 table_bytes,
-            });
-            Ok(records)
+            };
+            Ok((records, Some(phases)))
         });
         finished.store(true, Ordering::Relaxed);
         if let Some(h) = reporter {
@@ -968,12 +970,12 @@ pub fn run(
         }
         r
     });
-    let records = results?;
+    let (records, phases) = results?;
     let mut summary = RunSummary {
         cases: todo_cases,
         chunks_run: records.len() as u64,
         chunks_skipped: skip.len() as u64,
-        phases: phases.into_inner().unwrap_or_else(|e| e.into_inner()),
+        phases,
         ..Default::default()
     };
     for r in &records {
