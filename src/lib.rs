@@ -29,6 +29,7 @@ pub mod error;
 pub mod handling;
 pub mod memo;
 pub mod outputs;
+pub mod parquet_footer;
 pub mod physics;
 pub mod plot;
 pub mod report;

@@ -5,6 +5,7 @@
 use super::integrate::History;
 use super::model::{DERIVED_INFO, INPUT_INFO, Model, STATE_INFO};
 use crate::error::{Error, Result};
+use crate::parquet_footer::{FooterSink, close_arrow_writer};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
@@ -85,9 +86,9 @@ pub fn write_parquet(
     }
     let tmp = path.with_extension("parquet.tmp");
     let file = std::fs::File::create(&tmp).map_err(io)?;
-    let mut w = ArrowWriter::try_new(file, schema, Some(props)).map_err(pq)?;
+    let mut w = ArrowWriter::try_new(FooterSink::new(file), schema, Some(props)).map_err(pq)?;
     w.write(&batch).map_err(pq)?;
-    w.close().map_err(pq)?;
+    close_arrow_writer(w).map_err(pq)?;
     std::fs::rename(&tmp, path).map_err(io)?;
     Ok(())
 }

@@ -33,6 +33,7 @@
 //! value equal to the one before is not hashed, and the extremes are taken over the distinct
 //! values at the close. Its pages are also bounded by bytes only, not by 20,000 rows.
 
+use crate::parquet_footer::FooterSink;
 use arrow_array::cast::AsArray;
 use arrow_array::types::UInt32Type;
 use arrow_array::{
@@ -102,7 +103,9 @@ const MAX_PAGE_ROWS: usize = 1 << 24;
 pub struct PartWriter<W: Write + Send> {
     /// Behind a 1 MiB buffer: the crate's `append_column` copies a chunk with `io::copy`, 8 KiB
     /// at a time (16,000 `write` calls for bench_1m into a file; 149 with the buffer).
-    file: SerializedFileWriter<BufWriter<W>>,
+    /// The footer is held back at the bottom to declare its float columns' order
+    /// ([`crate::parquet_footer`]).
+    file: SerializedFileWriter<BufWriter<FooterSink<W>>>,
     factory: ArrowRowGroupWriterFactory,
     schema: SchemaRef,
     /// Per Arrow field: its leaf is written here (with its descriptor and kind), or `None`.
@@ -156,7 +159,7 @@ impl<W: Write + Send> PartWriter<W> {
         // writer version 1); with zstd and chunk statistics.
         let mut fast = Vec::with_capacity(schema.fields().len());
         let version_1 = props.writer_version() == WriterVersion::PARQUET_1_0;
-        let sink = BufWriter::with_capacity(SINK_BUFFER, sink);
+        let sink = BufWriter::with_capacity(SINK_BUFFER, FooterSink::new(sink));
         let writer = ArrowWriter::try_new(sink, schema.clone(), Some(props.clone()))?;
         let (file, factory) = writer.into_serialized_writer()?;
         let descr = file.schema_descr();
@@ -343,10 +346,13 @@ impl<W: Write + Send> PartWriter<W> {
     }
 
     /// Writes the last row group and the footer into the sink; returns the file's metadata.
+    /// The metadata returned is the crate's (its column orders are the crate's).
     pub fn finish(&mut self) -> Result<ParquetMetaData> {
         self.flush()?;
+        self.hold_footer();
         let metadata = self.file.finish()?;
         self.file.inner_mut().flush()?;
+        self.file.inner_mut().get_mut().release()?;
         Ok(metadata)
     }
 
@@ -354,15 +360,26 @@ impl<W: Write + Send> PartWriter<W> {
     /// full disk, is returned here).
     pub fn into_inner(mut self) -> Result<W> {
         self.flush()?;
-        self.file
+        self.hold_footer();
+        let mut sink = self
+            .file
             .into_inner()?
             .into_inner()
-            .map_err(|e| ParquetError::External(Box::new(e.into_error())))
+            .map_err(|e| ParquetError::External(Box::new(e.into_error())))?;
+        sink.release()?;
+        Ok(sink.into_inner())
+    }
+
+    /// From here on (after the last row group) the sink holds the page indexes and the
+    /// footer back, for [`FooterSink::release`].
+    fn hold_footer(&mut self) {
+        let offset = self.file.bytes_written() as u64;
+        self.file.inner_mut().get_mut().hold_from(offset);
     }
 
     /// The sink: all of the file after [`PartWriter::finish`].
     pub fn inner(&self) -> &W {
-        self.file.inner().get_ref()
+        self.file.inner().get_ref().get_ref()
     }
 }
 
@@ -1420,7 +1437,7 @@ mod tests {
     use arrow_schema::{Field, Schema};
     use bytes::Bytes;
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-    use parquet::basic::ZstdLevel;
+    use parquet::basic::{ColumnOrder, SortOrder, ZstdLevel};
     use parquet::file::properties::EnabledStatistics;
     use std::sync::Arc;
 
@@ -1605,6 +1622,16 @@ mod tests {
             }
             let (theirs, ours) = (theirs.into_inner().unwrap(), ours.into_inner().unwrap());
             let ((tb, tm), (ob, om)) = (read(theirs), read(ours));
+            // The same column orders, but the floats' (`crate::parquet_footer`).
+            let order = |m: &ParquetMetaData, i| m.file_metadata().column_order(i);
+            for i in 0..om.file_metadata().schema_descr().num_columns() {
+                let (t, o) = (order(&tm, i), order(&om, i));
+                if t == ColumnOrder::IEEE_754_TOTAL_ORDER {
+                    assert_eq!(o, ColumnOrder::TYPE_DEFINED_ORDER(SortOrder::SIGNED), "{i}");
+                } else {
+                    assert_eq!(t, o, "{i}");
+                }
+            }
             assert_eq!(
                 tb, ob,
                 "values, pages of {page_bytes} B, groups of {group_rows}"

@@ -4,6 +4,7 @@
 //! appended frame by frame and renamed into place only when complete.
 
 use crate::error::{Error, Result};
+use crate::parquet_footer::{FooterSink, close_arrow_writer};
 use crate::study::Study;
 use arrow_array::Array;
 use arrow_array::{
@@ -276,7 +277,7 @@ impl Meanings {
 /// An open summary: Parquet and CSV under temporary names.
 pub struct SummaryWriter {
     name: String,
-    parquet: Option<ArrowWriter<std::fs::File>>,
+    parquet: Option<ArrowWriter<FooterSink<std::fs::File>>>,
     csv: BufWriter<std::fs::File>,
     schema: Option<Arc<Schema>>,
     paths: [(PathBuf, PathBuf); 2],
@@ -357,8 +358,10 @@ impl SummaryWriter {
                 .build();
             let path = &self.paths[0].0;
             let f = std::fs::File::create(path).map_err(io(path))?;
-            self.parquet =
-                Some(ArrowWriter::try_new(f, schema.clone(), Some(props)).map_err(domain)?);
+            self.parquet = Some(
+                ArrowWriter::try_new(FooterSink::new(f), schema.clone(), Some(props))
+                    .map_err(domain)?,
+            );
             self.schema = Some(schema);
         }
         let schema = self
@@ -399,7 +402,7 @@ impl SummaryWriter {
     pub fn finish(mut self) -> Result<Vec<PathBuf>> {
         self.csv.flush().map_err(io(&self.paths[1].0))?;
         if let Some(w) = self.parquet.take() {
-            w.close().map_err(domain)?;
+            close_arrow_writer(w).map_err(domain)?;
         }
         if self.schema.is_none() {
             for (tmp, _) in &self.paths {

@@ -62,6 +62,40 @@ def test_file_metadata_names_the_study(run):
         assert pq.read_schema(f).metadata[b"stabsweep.study"].decode() == m["study"]
 
 
+def test_pyarrow_reads_the_float_statistics_and_skips_row_groups(run):
+    # The footers declare the type-defined order for float columns: with the IEEE 754 total
+    # order the parquet crate declares, pyarrow 26 drops every float min and max.
+    import pyarrow.compute as pc
+
+    doubles = row_groups = 0
+    for f in run.files():
+        pf = pq.ParquetFile(f)
+        for g in range(pf.metadata.num_row_groups):
+            row_groups += 1
+            table = pf.read_row_group(g)
+            meta = pf.metadata.row_group(g)
+            for c in range(meta.num_columns):
+                chunk = meta.column(c)
+                if chunk.physical_type != "DOUBLE":
+                    continue
+                doubles += 1
+                values = table.column(chunk.path_in_schema)
+                numbers = pc.filter(values, pc.invert(pc.is_nan(values))).drop_null()
+                s = chunk.statistics
+                assert s is not None and s.null_count == values.null_count, (f, chunk.path_in_schema)
+                # Min and max wherever a value besides NaN is, and bounds of those values.
+                assert s.has_min_max == (len(numbers) > 0), (f, g, chunk.path_in_schema)
+                if s.has_min_max:
+                    lo, hi = pc.min_max(numbers).values()
+                    assert s.min == lo.as_py() and s.max == hi.as_py(), (f, g, chunk.path_in_schema)
+    assert doubles >= 40 * row_groups > 0  # the default columns have 46 float columns
+    # A filter outside every speed skips every row group by their statistics alone.
+    d = ds.dataset(run.results, format="parquet", partitioning="hive")
+    groups = lambda expr: sum(len(frag.split_by_row_group(filter=expr)) for frag in d.get_fragments())
+    assert groups(ds.field("speed") > 0.0) == row_groups
+    assert groups(ds.field("speed") > 1e6) == 0
+
+
 def test_manifest_lists_every_file_with_its_rows(run):
     listed = {e["path"]: e["rows"] for e in run.manifest["files"]}
     found = {f.relative_to(run.out).as_posix(): pq.read_metadata(f).num_rows for f in run.files()}
