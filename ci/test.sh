@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite (README's test command): the Rust tests, then what notebook users rely
 # on (ci/python.sh: pinned environment, both notebooks executed, pytest) and the sharded run
-# on a real Slurm (ci/slurm.sh: installs and starts Slurm and munge for localhost).
+# on a real Slurm (ci/slurm.sh: installs and starts Slurm and munge for localhost); Spark as a
+# reader of the results (ci/spark.sh: pyspark in its own environment, the machine's Java).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo test
@@ -13,4 +14,5 @@ bash scripts/bench.sh "$BIN" 1
 bash scripts/compare.sh -n 1 -s studies/tail_sizing.toml "$BIN" "$BIN"
 for script in scripts/pgo-build.sh scripts/pgo-rustc scripts/all-columns-study.sh scripts/compare.sh; do bash -n "$script"; done
 STABSWEEP_BIN="$BIN" bash ci/python.sh
+STABSWEEP_BIN="$BIN" bash ci/spark.sh
 STABSWEEP_BIN="$BIN" bash ci/slurm.sh
