@@ -45,7 +45,8 @@ const COLUMN_ORDERS: i16 = 7;
 /// (field 1), each followed by the empty struct's and the union's stop bytes.
 const IEEE_754_TOTAL_ORDER: u8 = (2 << 4) | ty::STRUCT;
 const TYPE_ORDER: u8 = (1 << 4) | ty::STRUCT;
-/// Deepest nesting walked (the footer nests five deep; a corrupt one must not overflow).
+/// Deepest nesting walked (a footer nests about eight deep, through row groups, column chunks
+/// and their statistics; a corrupt one must not overflow the stack).
 const MAX_DEPTH: usize = 32;
 
 /// Declares the type-defined order for every column whose footer declares the IEEE 754 total
