@@ -256,7 +256,8 @@ impl<W: Write> FooterSink<W> {
     }
 
     /// Declares the type-defined order in the held footer (see the module) and writes it.
-    /// Returns the number of columns changed.
+    /// Returns the number of columns changed. On an error nothing held is written: the file
+    /// ends without its footer (the callers then leave it under its temporary name).
     pub fn release(&mut self) -> io::Result<usize> {
         self.hold_from = None;
         let mut held = std::mem::take(&mut self.held);
@@ -309,8 +310,8 @@ pub fn close_arrow_writer<W: Write + Send>(
     writer.inner_mut().hold_from(offset);
     let metadata = writer.finish()?;
     writer.inner_mut().release()?;
-    // Dropped, not `into_inner`, which would write a second footer; the crate's buffers are
-    // empty after `finish`.
+    // Dropped (its `into_inner` refuses a finished writer); neither it nor the crate's
+    // writer under it writes on drop, and their buffers are empty after `finish`.
     drop(writer);
     Ok(metadata)
 }
