@@ -17,19 +17,8 @@ fail() { echo "FAIL: python: $*"; exit 1; }
 t0=$SECONDS
 
 # --- the environment -------------------------------------------------------------------------
-want=$(sha256sum "$REQ" | cut -d' ' -f1)
-if [ "$(cat "$VENV/.requirements.sha256" 2>/dev/null)" != "$want" ] || ! "$VENV/bin/python" -c 'import sys' 2>/dev/null; then
-    echo "python: creating $VENV from ci/requirements.txt"
-    rm -rf "$VENV"
-    PY=$(command -v python3) || fail "no python3"
-    if ! "$PY" -m venv "$VENV" 2>/dev/null; then
-        # Debian's python3 needs its venv module as a package.
-        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null \
-            && "$PY" -m venv "$VENV" || fail "cannot create a virtual environment with $PY"
-    fi
-    "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r "$REQ" || fail "pip install -r ci/requirements.txt"
-    echo "$want" > "$VENV/.requirements.sha256"
-fi
+source ci/venv.sh
+pinned_venv "$VENV" "$REQ"
 PYTHON=$VENV/bin/python
 "$PYTHON" -c 'import polars, pyarrow, pandas, duckdb, matplotlib, nbclient, nbformat, ipykernel, pytest' \
     || fail "the environment $VENV lacks a package"

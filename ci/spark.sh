@@ -20,18 +20,9 @@ if ! command -v java >/dev/null; then
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends openjdk-17-jre-headless >/dev/null \
         || fail "cannot install openjdk-17-jre-headless (Spark needs Java 17)"
 fi
-want=$(sha256sum "$REQ" | cut -d' ' -f1)
-if [ "$(cat "$VENV/.requirements.sha256" 2>/dev/null)" != "$want" ] || ! "$VENV/bin/python" -c 'import pyspark' 2>/dev/null; then
-    echo "spark: creating $VENV from ci/requirements-spark.txt"
-    rm -rf "$VENV"
-    PY=$(command -v python3) || fail "no python3"
-    if ! "$PY" -m venv "$VENV" 2>/dev/null; then
-        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null \
-            && "$PY" -m venv "$VENV" || fail "cannot create a virtual environment with $PY"
-    fi
-    "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r "$REQ" || fail "pip install -r ci/requirements-spark.txt"
-    echo "$want" > "$VENV/.requirements.sha256"
-fi
+source ci/venv.sh
+pinned_venv "$VENV" "$REQ"
+"$VENV/bin/python" -c 'import pyspark' || fail "the environment $VENV lacks pyspark"
 echo "spark: environment ready after $((SECONDS - t0)) s ($(java -version 2>&1 | head -1))"
 
 BIN=${STABSWEEP_BIN:-${CARGO_TARGET_DIR:-$ROOT/target}/debug/stabsweep}
