@@ -1,17 +1,14 @@
 //! # stabsweep — aircraft stability and control for preliminary design
 //!
-//! Pipeline: an aircraft file ([`aircraft`]) is read and validated against one parameter
-//! registry; [`analysis::analyze`] evaluates one flight condition with the pure [`physics`]
-//! modules; the CLI ([`cli`]) prints the report or JSON.
+//! The application: the study runner ([`study`]) expands a study file's grid and computes
+//! every case in parallel with the physics of the model crate ([`stabsweep_model`]), writing
+//! Parquet part files and a manifest; [`summary`] turns finished results into tail-sizing and
+//! stability maps; [`plot`] draws them; [`report`] prints one analysis as text; [`cli`] is the
+//! command line.
 //!
-//! Module map:
-//! - [`physics::atmosphere`] — ISA 1976.
-//! - [`physics::longitudinal`] — lecture 3.1: lift, Cmα, neutral and manoeuvre points, trim,
-//!   free elevator, stick forces, trim tab and stabilizer.
-//! - [`physics::tail_sizing`] — lecture 3.1.4: stability and controllability limits.
-//! - [`physics::lateral`] — lecture 3.2: lateral derivatives by component and equilibria.
-//! - [`conventions`] — half-span / span and q·lµ/V / q·c/2V conversions.
-//! - [`outputs`] — names, units and meanings of every result.
+//! The model crate's modules are re-exported under their own names ([`aircraft`],
+//! [`analysis`], [`physics`], …), so `stabsweep::analysis::analyze` and
+//! `stabsweep_model::analysis::analyze` are the same function.
 //!
 //! References: **[FM2]** U. Klingauf, *Flight Mechanics II – Flight Dynamics*, TU Darmstadt,
 //! English edition 2022 (equation numbers as cited). **[HQ]** MIL-F-8785C, *Flying Qualities
@@ -20,17 +17,12 @@
 // Units are written in brackets, as engineers write them ([m], [N s/m]); they are not links.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
-pub mod aircraft;
-pub mod analysis;
+pub use stabsweep_model::{
+    aircraft, analysis, conventions, dynamic_analysis, error, handling, memo, outputs, physics,
+};
+
 pub mod cli;
-pub mod conventions;
-pub mod dynamic_analysis;
-pub mod error;
-pub mod handling;
-pub mod memo;
-pub mod outputs;
 pub mod parquet_footer;
-pub mod physics;
 pub mod plot;
 pub mod report;
 pub mod sim;
@@ -38,3 +30,15 @@ pub mod study;
 pub mod summary;
 
 pub use error::{Error, Result};
+
+/// The shipped A300 (`studies/aircraft/a300.toml`) with `overrides` (`--set` paths), for the
+/// crate's tests.
+#[cfg(test)]
+pub(crate) fn a300_with(overrides: &[String]) -> aircraft::Aircraft {
+    aircraft::load_aircraft(
+        include_str!("../studies/aircraft/a300.toml"),
+        "a300.toml",
+        overrides,
+    )
+    .unwrap()
+}

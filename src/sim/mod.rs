@@ -1,14 +1,7 @@
-//! Nonlinear six-degree-of-freedom simulation (lecture chapter 2, issue 6): the 12-state
-//! model ẋ = f(x, u) of Eqs. (2.15)–(2.18) ([`model`]), its trim f(x0, u0) = 0 (Eq. 4.4,
-//! [`trim`]), numerical linearisation A = ∂f/∂x, B = ∂f/∂u (Eq. 4.7, [`linearize`]) checked
-//! against the analytical models (4.12), (4.50), and time integration with control inputs
-//! ([`integrate`]); the decoupled longitudinal (2.33) and lateral (2.38) forms as checks of
-//! the full model ([`decoupled`]). Pure physics; the Parquet output of `stabsweep simulate`
-//! is in [`output`].
+//! Simulation: the nonlinear model, its trim and integrators are in the model crate
+//! ([`stabsweep_model::sim`], re-exported here); this crate adds the Parquet and picture
+//! output of `stabsweep simulate` ([`output`]).
 
-pub mod decoupled;
-pub mod integrate;
-pub mod linearize;
-pub mod model;
+pub use stabsweep_model::sim::*;
+
 pub mod output;
-pub mod trim;

@@ -1149,7 +1149,7 @@ values = [150.0, 280.0, 200.0, 120.0, 300.0, 230.0, 180.0, 100.0, 160.0, 210.0,
           95.0, 295.0, 145.0, 255.0, 135.0, 175.0, 225.0, 115.0, 195.0, 245.0]
 "#;
         let study = Study::parse(text, "t.toml").unwrap();
-        let base = crate::aircraft::a300_with(&study.fixed);
+        let base = crate::a300_with(&study.fixed);
         let cols = columns(&study).unwrap();
         let schema = arrow_schema(&cols, HashMap::new());
         let new_rows = || Rows::new(&cols, schema.clone(), study.axes.len(), None, 100).unwrap();
@@ -1245,7 +1245,7 @@ path = "flight.speed"
 values = [120.0, 180.0, 220.0]
 "#;
         let study = Study::parse(text, "t.toml").unwrap();
-        let base = crate::aircraft::a300_with(&study.fixed);
+        let base = crate::a300_with(&study.fixed);
         let mut w = CaseWorker::new(&study, &base);
         assert_eq!(w.planform_axes, vec![true, true, false, false, false]);
         let mut record = Analysis::default();

@@ -784,7 +784,7 @@ values = [1]
             )
             .replace("[fixed.wing]\ndihedral_deg = 4.0\n", "");
         let s = Study::parse(&text, "t.toml").unwrap();
-        let base = crate::aircraft::a300_with(&s.fixed);
+        let base = crate::a300_with(&s.fixed);
         let n = s.axes.len();
         let (mut idx, mut fresh, mut prev) = (vec![0; n], vec![0; n], vec![0; n]);
         let mut work = base.clone();

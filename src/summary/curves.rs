@@ -140,7 +140,7 @@ mod tests {
     use super::*;
 
     fn a300() -> Aircraft {
-        crate::aircraft::a300_with(&[])
+        crate::a300_with(&[])
     }
 
     /// Fig. 3.8: with speed the trim elevator moves trailing edge down ("pushing"), the more

@@ -593,7 +593,7 @@ mod tests {
     #[test]
     fn table_covers_every_json_key_in_order() {
         let ac = crate::aircraft::load_aircraft(
-            include_str!("../studies/aircraft/a300.toml"),
+            include_str!("../../../studies/aircraft/a300.toml"),
             "a300.toml",
             &[],
         )

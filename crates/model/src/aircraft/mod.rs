@@ -14,7 +14,7 @@ pub use values::{Values, load_aircraft};
 #[cfg(test)]
 pub(crate) fn a300_with(overrides: &[String]) -> Aircraft {
     load_aircraft(
-        include_str!("../../studies/aircraft/a300.toml"),
+        include_str!("../../../../studies/aircraft/a300.toml"),
         "a300.toml",
         overrides,
     )

@@ -157,7 +157,7 @@ mod tests {
                 ac.apply(&Setter::for_path(path).unwrap(), &AxisValue::Number(v)),
                 "{path}"
             );
-            let text = include_str!("../../studies/aircraft/a300.toml");
+            let text = include_str!("../../../../studies/aircraft/a300.toml");
             // Study axes on derivatives are in the lecture's convention (half span, q·lµ/V).
             let conv = "derivatives.lateral_reference=\"half_span\"".to_string();
             let via_reader =

@@ -124,7 +124,8 @@ fn num(x: f64) -> String {
     }
 }
 
-pub(crate) fn quoted_list(words: &[&str]) -> String {
+/// `"a", "b", "c"`: the allowed words of a key, as error messages list them.
+pub fn quoted_list(words: &[&str]) -> String {
     words
         .iter()
         .map(|w| format!("\"{w}\""))
