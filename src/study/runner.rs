@@ -113,7 +113,7 @@ pub fn status_of(ac: &Aircraft, a: &Analysis) -> (&'static str, Option<String>) 
     if !a.static_margin.is_finite() || !a.eta_trim_deg.is_finite() {
         return ("error", Some("non-finite static results".into()));
     }
-    if eta < ht.elevator_min_deg || eta > ht.elevator_max_deg {
+    if eta < ht.elevator_min || eta > ht.elevator_max {
         return (
             "no_trim",
             Some(format!(

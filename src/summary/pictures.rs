@@ -733,8 +733,8 @@ fn trim_curves(run: &mut Run) -> Result<()> {
     );
     let ht = &run.aircraft.horizontal_tail;
     let (lo, hi) = (
-        ht.elevator_min_deg.to_degrees(),
-        ht.elevator_max_deg.to_degrees(),
+        ht.elevator_min.to_degrees(),
+        ht.elevator_max.to_degrees(),
     );
     // Elevator limits: drawn when they are within 1.2 times the curves' span of them (a
     // farther one would squeeze the curves), else named in the note.

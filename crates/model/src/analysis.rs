@@ -247,18 +247,18 @@ impl PlanformScalars {
         PlanformScalars {
             span: w.span,
             area: w.area,
-            sweep_quarter_chord: w.sweep_quarter_chord_deg,
+            sweep_quarter_chord: w.sweep_quarter_chord,
             taper: w.taper_ratio,
             section_slope: w.section_lift_slope,
             ht_aspect_ratio: ht.aspect_ratio,
-            ht_sweep_half_chord: ht.sweep_half_chord_deg,
+            ht_sweep_half_chord: ht.sweep_half_chord,
             vt_aspect_ratio: vt.aspect_ratio,
-            vt_sweep_half_chord: vt.sweep_half_chord_deg,
+            vt_sweep_half_chord: vt.sweep_half_chord,
             fuselage: ac.fuselage.clone(),
             wing_z0_over_r: w.z0_over_r,
             aileron_inner: w.aileron_inner_station,
             aileron_outer: w.aileron_outer_station,
-            climb_angle: ac.flight.climb_angle_deg,
+            climb_angle: ac.flight.climb_angle,
             turn_load_factor: ac.flight.turn_load_factor,
             cl_alpha_wf: w.cl_alpha_wf,
             x_lwf_mac: w.x_lwf_mac,
@@ -448,9 +448,9 @@ pub fn longitudinal_model(ac: &Aircraft, aero: &Aero) -> Longitudinal {
         r_h_star: ht.arm,
         cl_alpha_h: aero.cl_alpha_h,
         downwash_gradient: aero.downwash_gradient,
-        alpha_d0: ht.downwash_zero_lift_deg,
+        alpha_d0: ht.downwash_zero_lift,
         q_ratio: ht.dynamic_pressure_ratio,
-        incidence: ht.incidence_deg,
+        incidence: ht.incidence,
         tau_eta: ht.elevator_effectiveness,
         ch_alpha: ht.ch_alpha,
         ch_eta: ht.ch_eta,
@@ -498,7 +498,7 @@ pub fn fuselage_integrals(f: &Fuselage, shape: Option<&FuselageShape>) -> (f64, 
 
 /// The drag polar with wave drag (module [`swept_wing`]).
 pub fn drag_polar(ac: &Aircraft) -> swept_wing::DragPolar {
-    drag_polar_swept(ac, Sweep::new(ac.wing.sweep_quarter_chord_deg))
+    drag_polar_swept(ac, Sweep::new(ac.wing.sweep_quarter_chord))
 }
 
 /// [`drag_polar`] with the wing's quarter-chord sweep taken already.
@@ -699,7 +699,7 @@ fn lateral_derivatives(ac: &Aircraft, pf: &Planform, t: &Trimmed) -> Lateral {
         half_span: ac.half_span(),
         aspect_ratio: ac.aspect_ratio(),
         cl_alpha_section: ac.wing.section_lift_slope,
-        dihedral: ac.wing.dihedral_deg,
+        dihedral: ac.wing.dihedral,
         cd_p: ac.wing.cd_p,
         cl: t.cl,
         alpha: t.trim.alpha,
@@ -727,7 +727,7 @@ fn lateral_derivatives(ac: &Aircraft, pf: &Planform, t: &Trimmed) -> Lateral {
     let est = geo.estimates();
     // Given derivatives replace estimates in the axes the file names; everything downstream
     // uses stability axes (body axes at αTr + ι, cf. Eq. 4.44).
-    let axes_angle = t.trim.alpha + ac.mass.axes_angle_deg;
+    let axes_angle = t.trim.alpha + ac.mass.axes_angle;
     let body_axes = ac.derivative_axes == crate::aircraft::DerivativeAxes::Body;
     let estimated = est.totals();
     let base = if body_axes {
@@ -859,7 +859,7 @@ pub fn analyze_into(
     };
 
     // ---- Longitudinal (the estimates, given values and trim are in `trimmed`).
-    let gamma0 = ac.flight.climb_angle_deg;
+    let gamma0 = ac.flight.climb_angle;
     let (cl_alpha, cm_alpha) = (d.cl_alpha, d.cm_alpha);
     // Static margin from the final derivatives, ∂Cm/∂CL = −σ (Eq. 3.18); with nothing given
     // this is Eq. (3.17) exactly. The free-elevator shift comes from the tail model (3.34).
@@ -993,16 +993,16 @@ pub fn analyze_into(
     if x_mp < x_cg {
         warnings.add(|w| w.write_str("CG behind the manoeuvre point: manoeuvre unstable"));
     }
-    if trim.eta < ht.elevator_min_deg || trim.eta > ht.elevator_max_deg {
+    if trim.eta < ht.elevator_min || trim.eta > ht.elevator_max {
         warnings.add(|w| {
             cat!(
                 w,
                 "trim elevator ",
                 f1(deg(trim.eta)),
                 "° outside the limits ",
-                f0(deg(ht.elevator_min_deg)),
+                f0(deg(ht.elevator_min)),
                 "°…",
-                f0(deg(ht.elevator_max_deg)),
+                f0(deg(ht.elevator_max)),
                 "°: no trim with the elevator"
             )
         });
@@ -1070,14 +1070,14 @@ pub fn analyze_into(
         }
     }
     if let Some([_, zeta, _]) = engine_out.and_then(|e| e.wings_level) {
-        if zeta.abs() > vt.rudder_limit_deg {
+        if zeta.abs() > vt.rudder_limit {
             warnings.add(|w| {
                 cat!(
                     w,
                     "engine out: rudder ",
                     f1(deg(zeta)),
                     "° beyond its limit ",
-                    f0(deg(vt.rudder_limit_deg)),
+                    f0(deg(vt.rudder_limit)),
                     "° at this speed"
                 )
             });
@@ -1088,7 +1088,7 @@ pub fn analyze_into(
     // αTr with its sine and cosine, once: the thrust line (αTr + σ), the inertia axes (αTr + ι)
     // and the pitch attitude (γ0 + αTr) follow by the addition theorems.
     let alpha_tr = crate::physics::dynamics::Angle::new(trim.alpha);
-    let thrust_line = alpha_tr.plus(crate::memo::angle(ac.propulsion.thrust_angle_deg));
+    let thrust_line = alpha_tr.plus(crate::memo::angle(ac.propulsion.thrust_angle));
     let thrust_trim = (weight * pf.climb.sin + q_bar * s * cd) / thrust_line.cos;
     let throttle_trim = if f_max > 0.0 {
         thrust_trim / f_max
@@ -1277,7 +1277,7 @@ pub fn analyze_into(
     out.engine_out_bank_zeta_deg = engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[1]));
     out.engine_out_bank_xi_deg = engine_out.and_then(|e| e.zero_sideslip).map(|x| deg(x[2]));
     out.roll_rate_per_aileron = p_per_xi * reversal_factor;
-    out.roll_rate_max_deg_s = deg(p_per_xi * reversal_factor * ac.wing.aileron_limit_deg);
+    out.roll_rate_max_deg_s = deg(p_per_xi * reversal_factor * ac.wing.aileron_limit);
     out.aileron_reversal_speed = v_rev;
     out.foot_force_per_sideslip = lateral::foot_force_per_sideslip(
         vt.rudder_area,

@@ -288,7 +288,7 @@ pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
             climb: b.climb,
             thrust_line: b
                 .alpha_tr
-                .plus(crate::memo::angle(ac.propulsion.thrust_angle_deg)),
+                .plus(crate::memo::angle(ac.propulsion.thrust_angle)),
             r_t: ac.propulsion.z_thrust,
             // A negative trim thrust (steep descent) is reported as no trim; the thrust–speed
             // coupling of the linear model uses idle thrust then, not a reversed one.
@@ -450,7 +450,7 @@ pub fn lateral_inertia(
         (InertiaForm::Stability, InertiaAxes::Stability) => given,
         // Body or principal axes at ι above the zero-lift line: rotate by αTr + ι.
         (InertiaForm::Stability, _) => {
-            given.rotated(alpha_tr.plus(crate::memo::angle(ac.mass.axes_angle_deg)))
+            given.rotated(alpha_tr.plus(crate::memo::angle(ac.mass.axes_angle)))
         }
     }
 }

@@ -14,7 +14,7 @@ section! {
         iyy [R] "iyy", "kg m^2", 1.0, gt 0.0, le 1.0e9, "pitch moment of inertia Iyy";
         izz [R] "izz", "kg m^2", 1.0, gt 0.0, le 1.0e9, "yaw moment of inertia Izz";
         ixz [D 0.0] "ixz", "kg m^2", 1.0, ge -1.0e9, le 1.0e9, "product of inertia Ixz (in `mass.inertia_axes`)";
-        axes_angle_deg [D 0.0] "axes_angle_deg", "deg", DEG, ge -20.0, le 20.0, "angle ι of the x axis of the inertia (and body-axis derivative) frame above the aircraft zero-lift line (Eq. 4.44)";
+        axes_angle [D 0.0] "axes_angle_deg", "deg", DEG, ge -20.0, le 20.0, "angle ι of the x axis of the inertia (and body-axis derivative) frame above the aircraft zero-lift line (Eq. 4.44)";
     }
 }
 
@@ -27,13 +27,13 @@ section! {
         x_mac_le [D 0.0] "x_mac_le", "m", 1.0, ge -500.0, le 500.0, "MAC leading edge aft of the datum (for positions in metres)";
         section_lift_slope [D 2.0 * PI] "section_lift_slope", "1/rad", 1.0, gt 3.0, le 7.5, "section lift slope CLα∞";
         cl_alpha_wf [O] "cl_alpha_wf", "1/rad", 1.0, gt 0.5, le 8.0, "wing-fuselage lift slope (CLα)WF at low speed (M → 0), scaled with Mach by the Helmbold–DATCOM ratio; Helmbold–DATCOM estimate when absent";
-        sweep_quarter_chord_deg [D 0.0] "sweep_quarter_chord_deg", "deg", DEG, ge -45.0, le 60.0, "quarter-chord sweep Λc/4, + swept back (lift slope, sweep terms of the lateral derivatives, drag divergence)";
+        sweep_quarter_chord [D 0.0] "sweep_quarter_chord_deg", "deg", DEG, ge -45.0, le 60.0, "quarter-chord sweep Λc/4, + swept back (lift slope, sweep terms of the lateral derivatives, drag divergence)";
         taper_ratio [D 1.0] "taper_ratio", "-", 1.0, ge 0.0, le 1.0, "taper ratio λ = tip chord/root chord (sweep of other chord lines, DATCOM 2.2.2)";
         thickness_ratio [D 0.12] "thickness_ratio", "-", 1.0, gt 0.02, le 0.25, "mean section thickness ratio t/c (drag divergence, Korn equation)";
         korn_factor [D 0.87] "korn_factor", "-", 1.0, ge 0.7, le 1.0, "aerofoil technology factor κA of the Korn equation: 0.87 conventional, 0.95 supercritical";
         x_lwf_mac [R] "x_lwf_mac", "-", 1.0, ge -1.0, le 2.0, "wing-fuselage neutral point xLWF/lµ aft of the MAC leading edge";
         cm0_wf [R] "cm0_wf", "-", 1.0, ge -0.5, le 0.5, "wing-fuselage zero-lift pitching moment (Cm0)WF";
-        dihedral_deg [D 0.0] "dihedral_deg", "deg", DEG, ge -20.0, le 20.0, "dihedral angle ν";
+        dihedral [D 0.0] "dihedral_deg", "deg", DEG, ge -20.0, le 20.0, "dihedral angle ν";
         cd_p [D 0.0] "cd_p", "-", 1.0, ge 0.0, le 0.2, "wing profile drag coefficient CDp (Eqs. 3.66b, 3.79)";
         z0_over_r [D 0.0] "z0_over_r", "-", 1.0, ge -1.0, le 1.0, "wing height above the fuselage axis z0/R, + high wing (Eq. 3.100)";
         aileron_inner_station [R] "aileron_inner_station", "-", 1.0, ge 0.0, lt 1.0, "inboard aileron station ηA = y/s";
@@ -44,7 +44,7 @@ section! {
         aileron_chord [D 0.0] "aileron_chord", "m", 1.0, ge 0.0, le 10.0, "aileron chord lA";
         aileron_gearing [D 0.0] "aileron_gearing", "rad/m", 1.0, ge 0.0, le 100.0, "aileron per stick travel dξ/dsA";
         aileron_twist_per_q [D 0.0] "aileron_twist_per_q", "1/Pa", 1.0, ge 0.0, le 0.01, "wing twist per aileron angle per dynamic pressure k1 (Eq. 3.96); 0 = rigid";
-        aileron_limit_deg [D 20.0] "aileron_limit_deg", "deg", DEG, gt 0.0, le 45.0, "aileron deflection limit ξmax";
+        aileron_limit [D 20.0] "aileron_limit_deg", "deg", DEG, gt 0.0, le 45.0, "aileron deflection limit ξmax";
     }
 }
 
@@ -55,11 +55,11 @@ section! {
         arm [R] "arm", "m", 1.0, gt 0.1, le 100.0, "tail arm r*H from the wing-fuselage neutral point to the tail neutral point (Eq. 3.13)";
         cl_alpha [R] "cl_alpha", "1/rad", 1.0, gt 0.5, le 7.0, "tail lift slope (CLα)H on SH at low speed (M → 0); scaled with Mach when `aspect_ratio` is given, else used at every Mach number";
         aspect_ratio [O] "aspect_ratio", "-", 1.0, gt 0.5, le 15.0, "horizontal-tail aspect ratio ΛH (Mach scaling of (CLα)H, DATCOM 4.1.3.2)";
-        sweep_half_chord_deg [D 0.0] "sweep_half_chord_deg", "deg", DEG, ge -45.0, le 65.0, "horizontal-tail half-chord sweep";
+        sweep_half_chord [D 0.0] "sweep_half_chord_deg", "deg", DEG, ge -45.0, le 65.0, "horizontal-tail half-chord sweep";
         downwash_gradient [O] "downwash_gradient", "-", 1.0, ge -0.5, lt 1.0, "downwash gradient ∂αD/∂α at low speed, scaled with Mach like (CLα)WF (DATCOM 4.4.1); 2(CLα)WF/(πΛ) when absent";
-        downwash_zero_lift_deg [D 0.0] "downwash_zero_lift_deg", "deg", DEG, ge -10.0, le 10.0, "downwash at zero wing lift αD0";
+        downwash_zero_lift [D 0.0] "downwash_zero_lift_deg", "deg", DEG, ge -10.0, le 10.0, "downwash at zero wing lift αD0";
         dynamic_pressure_ratio [D 1.0] "dynamic_pressure_ratio", "-", 1.0, gt 0.0, le 1.5, "tail dynamic-pressure ratio qH/q";
-        incidence_deg [D 0.0] "incidence_deg", "deg", DEG, ge -15.0, le 15.0, "stabilizer setting angle ε*H against the wing zero-lift line";
+        incidence [D 0.0] "incidence_deg", "deg", DEG, ge -15.0, le 15.0, "stabilizer setting angle ε*H against the wing zero-lift line";
         elevator_effectiveness [R] "elevator_effectiveness", "-", 1.0, gt 0.0, le 1.0, "elevator effectiveness ∂αH/∂η";
         ch_alpha [D 0.0] "ch_alpha", "1/rad", 1.0, ge -2.0, le 2.0, "elevator hinge moment due to tail angle of attack Ch,α";
         ch_eta [R] "ch_eta", "1/rad", 1.0, ge -3.0, lt 0.0, "elevator hinge moment due to elevator Ch,η";
@@ -69,8 +69,8 @@ section! {
         stick_gearing [R] "stick_gearing", "rad/m", 1.0, gt 0.0, le 100.0, "elevator angle per stick travel Δη/ΔsH";
         cl_max [D 1.0] "cl_max", "-", 1.0, gt 0.0, le 3.0, "largest tail lift coefficient (CLH)max";
         cl_min [R] "cl_min", "-", 1.0, ge -3.0, lt 0.0, "most negative tail lift coefficient (CLH)min (controllability limit, Eq. 3.25)";
-        elevator_min_deg [D -25.0] "elevator_min_deg", "deg", DEG, ge -45.0, lt 0.0, "elevator limit, trailing edge up";
-        elevator_max_deg [D 20.0] "elevator_max_deg", "deg", DEG, gt 0.0, le 45.0, "elevator limit, trailing edge down";
+        elevator_min [D -25.0] "elevator_min_deg", "deg", DEG, ge -45.0, lt 0.0, "elevator limit, trailing edge up";
+        elevator_max [D 20.0] "elevator_max_deg", "deg", DEG, gt 0.0, le 45.0, "elevator limit, trailing edge down";
     }
 }
 
@@ -83,7 +83,7 @@ section! {
         z_cp [R] "z_cp", "m", 1.0, ge -5.0, le 30.0, "height zV of the fin centre of pressure above the x axis (Eq. 3.102)";
         cy_beta [R] "cy_beta", "1/rad", 1.0, ge -7.0, lt 0.0, "fin side-force slope (CYβ)V on SV (negative) at low speed (M → 0); scaled with Mach when `aspect_ratio` is given, else used at every Mach number";
         aspect_ratio [O] "aspect_ratio", "-", 1.0, gt 0.3, le 10.0, "effective fin aspect ratio ΛV with the end-plate effect of fuselage and tailplane (Mach scaling of (CYβ)V)";
-        sweep_half_chord_deg [D 0.0] "sweep_half_chord_deg", "deg", DEG, ge -45.0, le 70.0, "fin half-chord sweep";
+        sweep_half_chord [D 0.0] "sweep_half_chord_deg", "deg", DEG, ge -45.0, le 70.0, "fin half-chord sweep";
         sidewash_gradient [D 0.0] "sidewash_gradient", "-", 1.0, gt -1.0, le 1.0, "sidewash gradient ∂βw/∂β (Eq. 3.74)";
         dynamic_pressure_ratio [D 1.0] "dynamic_pressure_ratio", "-", 1.0, gt 0.0, le 1.5, "fin dynamic-pressure ratio qV/q";
         rudder_effectiveness [R] "rudder_effectiveness", "-", 1.0, gt 0.0, le 1.0, "rudder effectiveness ∂βV/∂ζ (Eq. 3.67)";
@@ -93,7 +93,7 @@ section! {
         rudder_area [R] "rudder_area", "m^2", 1.0, gt 0.0, le 200.0, "rudder area Sr";
         rudder_chord [R] "rudder_chord", "m", 1.0, gt 0.0, le 10.0, "rudder chord lr";
         pedal_gearing [R] "pedal_gearing", "rad/m", 1.0, gt 0.0, le 100.0, "rudder angle per pedal travel Δζ/ΔsF";
-        rudder_limit_deg [D 25.0] "rudder_limit_deg", "deg", DEG, gt 0.0, le 45.0, "rudder deflection limit ζmax";
+        rudder_limit [D 25.0] "rudder_limit_deg", "deg", DEG, gt 0.0, le 45.0, "rudder deflection limit ζmax";
     }
 }
 
@@ -118,7 +118,7 @@ section! {
         n_v [D 0.0] "n_v", "-", 1.0, ge -3.0, le 3.0, "speed exponent nV";
         y_engine [D 0.0] "y_engine", "m", 1.0, ge 0.0, le 60.0, "lateral position of the outboard engine yFT (engine-out, Eq. 3.116)";
         z_thrust [D 0.0] "z_thrust", "m", 1.0, ge -10.0, le 10.0, "thrust lever arm rT, + thrust line below the CG";
-        thrust_angle_deg [D 0.0] "thrust_angle_deg", "deg", DEG, ge -15.0, le 15.0, "thrust inclination σ against the x axis";
+        thrust_angle [D 0.0] "thrust_angle_deg", "deg", DEG, ge -15.0, le 15.0, "thrust inclination σ against the x axis";
     }
 }
 
@@ -151,9 +151,9 @@ section! {
         speed [R] "speed", "m/s", 1.0, gt 1.0, le 700.0, "true airspeed V";
         altitude [D 0.0] "altitude", "m", 1.0, ge -610.0, le 47000.0, "geopotential altitude H (ISA)";
         density [O] "density", "kg/m^3", 1.0, gt 0.01, le 2.0, "air density; replaces the ISA value at `altitude` (e.g. to match a published data set)";
-        climb_angle_deg [D 0.0] "climb_angle_deg", "deg", DEG, ge -30.0, le 30.0, "climb angle γ0 of the trimmed flight (Eqs. 4.1, 4.12)";
+        climb_angle [D 0.0] "climb_angle_deg", "deg", DEG, ge -30.0, le 30.0, "climb angle γ0 of the trimmed flight (Eqs. 4.1, 4.12)";
         turn_load_factor [D 2.0] "turn_load_factor", "-", 1.0, ge 1.0, le 9.0, "load factor n of the steady turn (Eqs. 3.126–3.141)";
-        sideslip_deg [D 5.0] "sideslip_deg", "deg", DEG, ge -30.0, le 30.0, "sideslip angle of the steady-sideslip case (Eqs. 3.110–3.115)";
+        sideslip [D 5.0] "sideslip_deg", "deg", DEG, ge -30.0, le 30.0, "sideslip angle of the steady-sideslip case (Eqs. 3.110–3.115)";
     }
 }
 

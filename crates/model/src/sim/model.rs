@@ -179,7 +179,7 @@ impl Model {
     /// model does the same, so that both agree.
     pub fn new(ac: &Aircraft, a: &Analysis) -> Model {
         let alpha_tr = a.alpha_trim_deg.to_radians();
-        let iota = ac.mass.axes_angle_deg;
+        let iota = ac.mass.axes_angle;
         let given = LateralInertia {
             ix: ac.mass.ixx,
             iz: ac.mass.izz,
@@ -204,7 +204,7 @@ impl Model {
             l_mu: ac.wing.mac,
             half_span: ac.half_span(),
             iota,
-            sigma: p.thrust_angle_deg,
+            sigma: p.thrust_angle,
             r_t: p.z_thrust,
             thrust_f0: p.thrust_max,
             n_rho: p.n_rho,

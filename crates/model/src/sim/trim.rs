@@ -61,10 +61,10 @@ impl Limits {
     pub fn of(ac: &crate::aircraft::Aircraft) -> Limits {
         Limits {
             cl_max: ac.high_lift.cl_max_wf,
-            eta_min: ac.horizontal_tail.elevator_min_deg,
-            eta_max: ac.horizontal_tail.elevator_max_deg,
-            xi_max: ac.wing.aileron_limit_deg,
-            zeta_max: ac.vertical_tail.rudder_limit_deg,
+            eta_min: ac.horizontal_tail.elevator_min,
+            eta_max: ac.horizontal_tail.elevator_max,
+            xi_max: ac.wing.aileron_limit,
+            zeta_max: ac.vertical_tail.rudder_limit,
         }
     }
 }
