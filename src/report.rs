@@ -1,135 +1,11 @@
-//! The human-readable `analyze` report: grouped by topic, every number with its unit and key.
+//! The human-readable `analyze` report: grouped by topic ([`crate::outputs::Group`], declared
+//! with each output), every number with its unit and key.
 
 use crate::aircraft::Aircraft;
 use crate::analysis::{Analysis, ComponentColumns};
-use crate::outputs::outputs;
+use crate::outputs::{Group, outputs};
 use serde_json::Value;
 use std::fmt::Write;
-
-const GROUPS: &[(&str, &[&str])] = &[
-    (
-        "Flight condition",
-        &[
-            "speed",
-            "altitude",
-            "density",
-            "mach",
-            "dynamic_pressure",
-            "mu",
-            "cl_trim",
-            "cd_trim",
-        ],
-    ),
-    (
-        "Geometry",
-        &[
-            "aspect_ratio",
-            "sh_over_s",
-            "sv_over_s",
-            "tail_volume_h",
-            "tail_volume_v",
-            "v_h_star",
-            "v_v",
-            "downwash_gradient",
-            "k2",
-        ],
-    ),
-    (
-        "Sweep and Mach number (slopes at this Mach number)",
-        &[
-            "cl_alpha_wf",
-            "cl_alpha_h",
-            "cy_beta_v",
-            "x_lwf_mac",
-            "drag_divergence_mach",
-            "cd_wave",
-            "cl_v",
-            "cd_v",
-            "cm_v",
-        ],
-    ),
-    (
-        "Longitudinal derivatives (per rad; rates per q·lµ/V)",
-        &[
-            "cl_alpha",
-            "cm_alpha",
-            "cm_0",
-            "cl_eta",
-            "cm_eta",
-            "cm_q",
-            "cl_q",
-            "cm_alpha_dot",
-            "cl_alpha_dot",
-            "cd_alpha",
-        ],
-    ),
-    (
-        "Static longitudinal stability (positions in MAC fractions)",
-        &[
-            "x_cg_mac",
-            "x_np_mac",
-            "x_np_free_mac",
-            "x_mp_mac",
-            "x_mp_free_mac",
-            "x_np_m",
-            "static_margin",
-            "static_margin_free",
-            "delta_free",
-        ],
-    ),
-    (
-        "Trim and control forces",
-        &[
-            "alpha_trim_deg",
-            "eta_trim_deg",
-            "eta_trim_tail_aft_deg",
-            "stabilizer_trim_deg",
-            "elevator_per_g_deg",
-            "stick_force",
-            "stick_force_gradient",
-            "trim_speed",
-            "stick_force_per_g",
-            "trim_tab_deg",
-        ],
-    ),
-    (
-        "Tail sizing (scissor plot, Fig. 3.7)",
-        &[
-            "sh_over_s",
-            "sh_over_s_stability_limit",
-            "sh_over_s_control_limit",
-            "sh_over_s_min",
-            "cg_forward_limit_mac",
-            "cg_aft_limit_mac",
-        ],
-    ),
-    (
-        "Lateral equilibria",
-        &[
-            "spiral_criterion",
-            "rudder_per_sideslip",
-            "sideslip_zeta_per_beta",
-            "sideslip_xi_per_beta",
-            "sideslip_phi_per_beta",
-            "engine_out_beta_deg",
-            "engine_out_zeta_deg",
-            "engine_out_xi_deg",
-            "engine_out_bank_phi_deg",
-            "engine_out_bank_zeta_deg",
-            "engine_out_bank_xi_deg",
-            "roll_rate_per_aileron",
-            "roll_rate_max_deg_s",
-            "aileron_reversal_speed",
-            "foot_force_per_sideslip",
-            "aileron_force_per_deflection",
-            "turn_load_factor",
-            "turn_bank_deg",
-            "turn_eta_deg",
-            "turn_xi_deg",
-            "turn_zeta_deg",
-        ],
-    ),
-];
 
 /// Formats a number with about four significant digits; `—` for null.
 pub fn fmt_num(v: &Value) -> String {
@@ -158,33 +34,27 @@ pub fn render(ac: &Aircraft, a: &Analysis) -> String {
     if !ac.description.is_empty() {
         let _ = writeln!(s, "{}", ac.description);
     }
-    for (title, keys) in GROUPS {
-        let _ = writeln!(s, "\n{title}");
-        for key in *keys {
-            let o = table.iter().find(|o| o.key == *key);
-            let (unit, desc, eq) = o.map_or(("", String::new(), ""), |o| {
-                (o.unit, o.description.clone(), o.equation)
-            });
-            let eq = if eq.is_empty() {
+    // Each listed group's outputs in record order, as declared ([`crate::outputs`]).
+    for group in Group::LISTED {
+        let _ = writeln!(s, "\n{}", group.title());
+        for o in table.iter().filter(|o| o.group == *group) {
+            let eq = if o.equation.is_empty() {
                 String::new()
             } else {
-                format!(" ({eq})")
+                format!(" ({})", o.equation)
             };
             let _ = writeln!(
                 s,
                 "  {:<29} {:>11} {:<7} {}{}",
-                key,
-                fmt_num(&json[*key]),
-                unit,
-                desc,
+                o.key,
+                fmt_num(&json[o.key.as_str()]),
+                o.unit,
+                o.description,
                 eq
             );
         }
     }
-    let _ = writeln!(
-        s,
-        "\nLateral derivatives (half-span reference; rates per p·s/V, r·s/V)"
-    );
+    let _ = writeln!(s, "\n{}", Group::LateralDerivatives.title());
     let _ = writeln!(
         s,
         "  {:<12} {:>10} {:>10} {:>10} {:>10}",

@@ -1,13 +1,14 @@
 //! The `results` table: its columns (name, Arrow type, unit, meaning, equation) and the row
 //! collector that turns [`Analysis`] records into Arrow arrays without going through JSON.
 //!
-//! The collector reads each written column through its typed accessor (module
-//! [`super::fields`], checked against the serialized record by a test).
+//! Names, types, units, meanings and the default set come from the outputs' one declaration
+//! ([`crate::outputs`]); the collector reads each written column through the reader declared
+//! with it.
 
 use super::spec::{Axis, ColumnChoice, Study};
 use crate::aircraft::setter::AxisValue;
 use crate::analysis::Analysis;
-use crate::outputs::{OutputKind, kind_of, outputs};
+use crate::outputs::{Output, OutputKind, Read, analysis_columns, outputs};
 use arrow_array::builder::{
     ArrayBuilder, BooleanBuilder, Float64Builder, StringBuilder, UInt8Builder, UInt64Builder,
 };
@@ -18,59 +19,6 @@ use std::sync::Arc;
 
 /// Version of the column layout (bump on any change of names, types or meaning).
 pub const SCHEMA_VERSION: &str = "1";
-
-/// The default output set: inputs, the main static results and every mode's ω0, D and level.
-pub const DEFAULT_OUTPUTS: &[&str] = &[
-    "speed",
-    "altitude",
-    "mach",
-    "cl_trim",
-    "sh_over_s",
-    "sv_over_s",
-    "tail_volume_h",
-    "tail_volume_v",
-    "x_np_mac",
-    "x_np_free_mac",
-    "x_mp_mac",
-    "static_margin",
-    "static_margin_free",
-    "cl_alpha",
-    "cm_alpha",
-    "cm_q",
-    "alpha_trim_deg",
-    "eta_trim_deg",
-    "stick_force_gradient",
-    "trim_speed",
-    "stick_force_per_g",
-    "sh_over_s_stability_limit",
-    "sh_over_s_control_limit",
-    "sh_over_s_min",
-    "cg_forward_limit_mac",
-    "cg_aft_limit_mac",
-    "cy_beta",
-    "croll_beta",
-    "cn_beta",
-    "croll_p",
-    "cn_r",
-    "spiral_criterion",
-    "roll_rate_per_aileron",
-    "engine_out_zeta_deg",
-    "sp_omega0",
-    "sp_damping",
-    "sp_level",
-    "ph_omega0",
-    "ph_damping",
-    "ph_level",
-    "dr_omega0",
-    "dr_damping",
-    "dr_level",
-    "roll_time_constant",
-    "roll_level",
-    "spiral_time_to_double",
-    "spiral_level",
-    "cap",
-    "level_overall",
-];
 
 /// One column of the results table.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,32 +49,6 @@ pub fn selected_outputs(choice: &ColumnChoice) -> Result<Vec<String>, String> {
     selected_outputs_for(choice, &["static", "dynamics"])
 }
 
-/// Keys of the chapter-4 results (linear models, modes, levels).
-pub fn is_dynamics_key(key: &str) -> bool {
-    crate::dynamic_analysis::SCALAR_FIELDS
-        .iter()
-        .any(|f| f.0 == key)
-        || crate::dynamic_analysis::MODES.iter().any(|(p, _, _)| {
-            key.strip_prefix(p).is_some_and(|r| {
-                r.starts_with('_')
-                    && crate::dynamic_analysis::MODE_FIELDS
-                        .iter()
-                        .any(|f| &r[1..] == f.0)
-            })
-        })
-}
-
-/// Keys of the flight condition, kept whatever the analyses.
-const CONDITION_KEYS: &[&str] = &[
-    "speed",
-    "altitude",
-    "density",
-    "mach",
-    "dynamic_pressure",
-    "cl_trim",
-    "alpha_trim_deg",
-];
-
 /// As [`selected_outputs`], keeping only the result groups of `analyses` in the default and
 /// all sets.
 pub fn selected_outputs_for<S: AsRef<str>>(
@@ -134,37 +56,36 @@ pub fn selected_outputs_for<S: AsRef<str>>(
     analyses: &[S],
 ) -> Result<Vec<String>, String> {
     let want = |g: &str| analyses.iter().any(|a| a.as_ref() == g);
-    let all: Vec<String> = outputs()
-        .into_iter()
-        .map(|o| o.key)
-        .filter(|k| {
+    let table = outputs();
+    let all: Vec<&Output> = table
+        .iter()
+        .filter(|o| {
             matches!(choice, ColumnChoice::List(_))
-                || CONDITION_KEYS.contains(&k.as_str())
-                || if is_dynamics_key(k) {
+                || o.marks.always
+                || if o.group.is_dynamics() {
                     want("dynamics")
                 } else {
                     want("static")
                 }
         })
         .collect();
+    let keys = |outputs: Vec<&Output>| outputs.into_iter().map(|o| o.key.clone()).collect();
     Ok(match choice {
-        ColumnChoice::All => all,
-        ColumnChoice::Default => all
-            .into_iter()
-            .filter(|k| DEFAULT_OUTPUTS.contains(&k.as_str()))
-            .collect(),
+        ColumnChoice::All => keys(all),
+        ColumnChoice::Default => keys(all.into_iter().filter(|o| o.in_default_set()).collect()),
         ColumnChoice::List(list) => {
             for k in list {
-                if !all.contains(k) {
-                    let near = crate::aircraft::values::closest(k, all.iter().map(String::as_str))
-                        .map(|n| format!("; did you mean `{n}`?"))
-                        .unwrap_or_default();
+                if !all.iter().any(|o| &o.key == k) {
+                    let near =
+                        crate::aircraft::values::closest(k, all.iter().map(|o| o.key.as_str()))
+                            .map(|n| format!("; did you mean `{n}`?"))
+                            .unwrap_or_default();
                     return Err(format!(
                         "unknown output column `{k}`{near} (`stabsweep analyze --help` lists them)"
                     ));
                 }
             }
-            all.into_iter().filter(|k| list.contains(k)).collect()
+            keys(all.into_iter().filter(|o| list.contains(&o.key)).collect())
         }
     })
 }
@@ -210,7 +131,7 @@ pub fn columns(study: &Study) -> Result<Vec<Column>, String> {
             .iter()
             .find(|o| o.key == key)
             .ok_or_else(|| format!("no output `{key}`"))?;
-        match kind_of(&key) {
+        match o.kind {
             OutputKind::Matrix(r, c) => {
                 for i in 0..r {
                     for j in 0..c {
@@ -339,22 +260,34 @@ enum Slot {
     Reason,
     Axis(usize),
     Num(usize),
-    Plain(usize),
     Level(usize),
     Bool(usize),
     Text(usize),
 }
 
+/// A number column's tile gather (a matrix element is one).
+type NumberOf = &'static Gather<Analysis>;
+
 /// How a text output column is read: its text, or the reason its text is made from.
 enum TextOf {
-    Text(Text),
-    Word(Word),
-    Reason(ReasonOf),
+    Word(&'static (dyn Fn(&Analysis) -> &'static str + Send + Sync)),
+    List(&'static (dyn Fn(&Analysis, &mut dyn FnMut(&str)) + Send + Sync)),
+    Reason(
+        &'static (
+                     dyn for<'a> Fn(&'a Analysis) -> Option<&'a crate::handling::Reason>
+                         + Send
+                         + Sync
+                 ),
+    ),
 }
 
 /// Collects rows of a chunk into Arrow arrays: the fixed columns, the axis values, and every
-/// output column through its typed accessor ([`super::fields`]), grouped by type so that a row
-/// is one call and one push per column.
+/// output column through the reader declared with it ([`crate::outputs`]).
+///
+/// The numbers are gathered a tile of records at a time ([`RecordTile`]): a row with every
+/// column stores some 240 numbers into 240 builders, scattered over 240 buffers; filling each
+/// column with one call over the tile's records does the same with a fraction of the
+/// instructions, and the tile stays in L2.
 ///
 /// The text columns (status, reason and the text outputs) are collected dictionary-coded
 /// ([`TextColumn`]), so the batches' schema has `Dictionary(UInt32, Utf8)` where the table's
@@ -367,27 +300,71 @@ pub struct Rows {
     reason: TextColumn,
     /// (study axis index, builder) of every stored axis (the partition axis is not stored).
     axes: Vec<(usize, AxisBuilder)>,
-    /// Computed number columns, through their function.
-    nums: Vec<(Num, Float64Builder)>,
-    /// Stored number columns: gathered from `tile` every [`RecordTile::ROWS`] rows.
-    plain: Vec<(StoredNum, Vec<f64>, NullBufferBuilder)>,
+    /// Number columns: gathered from `tile` every [`RecordTile::ROWS`] rows.
+    nums: Vec<(NumberOf, Vec<f64>, NullBufferBuilder)>,
     tile: RecordTile,
-    levels: Vec<(Level, UInt8Builder)>,
-    bools: Vec<(Flag, BooleanBuilder)>,
+    levels: Vec<(
+        &'static (dyn Fn(&Analysis) -> Option<u8> + Send + Sync),
+        UInt8Builder,
+    )>,
+    bools: Vec<(
+        &'static (dyn Fn(&Analysis) -> bool + Send + Sync),
+        BooleanBuilder,
+    )>,
     texts: Vec<(TextOf, TextColumn)>,
     slots: Vec<Slot>,
     /// Rows per batch: the builders are made again at this capacity after each batch.
     capacity: usize,
 }
 
-use super::fields::{Flag, Level, Num, ReasonOf, RecordTile, StoredNum, Text, Word};
 use super::texts::TextColumn;
+use super::tile::RecordTile;
+use crate::outputs::Gather;
 use arrow_buffer::NullBufferBuilder;
+
+/// The reader of the output column `name` (matrices by element, `<key>_<i>_<j>`).
+fn reader(name: &str) -> Option<Reader> {
+    for c in analysis_columns() {
+        let key = c.output.key.as_str();
+        if let Read::Matrix { cols, gathers, .. } = &c.read {
+            let Some(rest) = name.strip_prefix(key).and_then(|r| r.strip_prefix('_')) else {
+                continue;
+            };
+            let (i, j) = rest.split_once('_')?;
+            let (i, j): (usize, usize) = (i.parse().ok()?, j.parse().ok()?);
+            if j < *cols {
+                return gathers.get(i * cols + j).map(Reader::Number);
+            }
+            return None;
+        }
+        if key != name {
+            continue;
+        }
+        return Some(match &c.read {
+            Read::Number { gather, .. } => Reader::Number(gather),
+            Read::Level(f) => Reader::Level(f.as_ref()),
+            Read::Bool(f) => Reader::Bool(f.as_ref()),
+            Read::Word(f) => Reader::Text(TextOf::Word(f.as_ref())),
+            Read::List(f) => Reader::Text(TextOf::List(f.as_ref())),
+            Read::Reason(f) => Reader::Text(TextOf::Reason(f.as_ref())),
+            Read::Matrix { .. } => return None,
+        });
+    }
+    None
+}
+
+/// A column's reader as the collector uses it.
+enum Reader {
+    Number(NumberOf),
+    Level(&'static (dyn Fn(&Analysis) -> Option<u8> + Send + Sync)),
+    Bool(&'static (dyn Fn(&Analysis) -> bool + Send + Sync)),
+    Text(TextOf),
+}
 
 impl Rows {
     /// `cols` as made by [`columns`]: three leading columns, the stored axes (`n_axes` study
     /// axes of which `skip_axis`, the partition axis, is not stored), then output columns.
-    /// Fails only for an output column without an accessor (a layout bug).
+    /// Fails only for an output column without a reader (a layout bug).
     pub fn new(
         cols: &[Column],
         schema: Arc<Schema>,
@@ -402,7 +379,6 @@ impl Rows {
             reason: TextColumn::new(capacity),
             axes: Vec::new(),
             nums: Vec::new(),
-            plain: Vec::new(),
             tile: RecordTile::new(),
             levels: Vec::new(),
             bools: Vec::new(),
@@ -420,51 +396,33 @@ impl Rows {
             rows.axes.push((axis, b));
         }
         for c in cols.iter().skip(3 + rows.axes.len()) {
-            let g = super::fields::getter(&c.name)
-                .ok_or_else(|| format!("no accessor for output column `{}`", c.name))?;
-            use super::fields::Getter;
-            let slot = match (g, &c.data_type) {
-                (Getter::Num(f), DataType::Float64) => match f.stored_field() {
-                    Some(field) => {
-                        rows.plain.push((
-                            field,
-                            Vec::with_capacity(capacity),
-                            NullBufferBuilder::new(capacity),
-                        ));
-                        Slot::Plain(rows.plain.len() - 1)
-                    }
-                    None => {
-                        rows.nums.push((f, Float64Builder::with_capacity(capacity)));
-                        Slot::Num(rows.nums.len() - 1)
-                    }
-                },
-                (Getter::Level(f), DataType::UInt8) => {
+            let r = reader(&c.name)
+                .ok_or_else(|| format!("no reader for output column `{}`", c.name))?;
+            let slot = match (r, &c.data_type) {
+                (Reader::Number(g), DataType::Float64) => {
+                    rows.nums.push((
+                        g,
+                        Vec::with_capacity(capacity),
+                        NullBufferBuilder::new(capacity),
+                    ));
+                    Slot::Num(rows.nums.len() - 1)
+                }
+                (Reader::Level(f), DataType::UInt8) => {
                     rows.levels.push((f, UInt8Builder::with_capacity(capacity)));
                     Slot::Level(rows.levels.len() - 1)
                 }
-                (Getter::Bool(f), DataType::Boolean) => {
+                (Reader::Bool(f), DataType::Boolean) => {
                     rows.bools
                         .push((f, BooleanBuilder::with_capacity(capacity)));
                     Slot::Bool(rows.bools.len() - 1)
                 }
-                (Getter::Text(f), DataType::Utf8) => {
-                    rows.texts
-                        .push((TextOf::Text(f), TextColumn::new(capacity)));
-                    Slot::Text(rows.texts.len() - 1)
-                }
-                (Getter::Word(f), DataType::Utf8) => {
-                    rows.texts
-                        .push((TextOf::Word(f), TextColumn::new(capacity)));
-                    Slot::Text(rows.texts.len() - 1)
-                }
-                (Getter::Reason(f), DataType::Utf8) => {
-                    rows.texts
-                        .push((TextOf::Reason(f), TextColumn::new(capacity)));
+                (Reader::Text(f), DataType::Utf8) => {
+                    rows.texts.push((f, TextColumn::new(capacity)));
                     Slot::Text(rows.texts.len() - 1)
                 }
                 (_, dt) => {
                     return Err(format!(
-                        "output column `{}`: accessor does not give {dt}",
+                        "output column `{}`: its reader does not give {dt}",
                         c.name
                     ));
                 }
@@ -522,8 +480,8 @@ impl Rows {
         self.append(case_id, status, reason, axes, full);
     }
 
-    /// The columns of the row just added to the tile other than the stored numbers; then, when
-    /// the tile is `full`, the stored numbers of its rows.
+    /// The columns of the row just added to the tile other than the numbers; then, when the
+    /// tile is `full`, the numbers of its rows.
     fn append(
         &mut self,
         case_id: u64,
@@ -548,9 +506,6 @@ impl Rows {
         }
         match self.tile.last() {
             Some(a) => {
-                for (f, b) in &mut self.nums {
-                    b.append_option(f.read(a));
-                }
                 for (f, b) in &mut self.levels {
                     b.append_option(f(a));
                 }
@@ -559,8 +514,17 @@ impl Rows {
                 }
                 for (f, b) in &mut self.texts {
                     match f {
-                        TextOf::Text(f) => b.push_with(|s| f(a, s)),
                         TextOf::Word(f) => b.push_static(f(a)),
+                        TextOf::List(f) => b.push_with(|s| {
+                            let mut first = true;
+                            f(a, &mut |item| {
+                                if !first {
+                                    s.push_str("; ");
+                                }
+                                first = false;
+                                s.push_str(item);
+                            })
+                        }),
                         TextOf::Reason(f) => match f(a) {
                             Some(r) => match r.text_key() {
                                 Some(key) => {
@@ -574,9 +538,6 @@ impl Rows {
                 }
             }
             None => {
-                for (_, b) in &mut self.nums {
-                    b.append_null();
-                }
                 for (_, b) in &mut self.levels {
                     b.append_null();
                 }
@@ -593,10 +554,10 @@ impl Rows {
         }
     }
 
-    /// Moves the tile's stored numbers into their columns.
+    /// Moves the tile's numbers into their columns.
     fn gather(&mut self) {
-        for (field, values, nulls) in &mut self.plain {
-            self.tile.gather(*field, values, nulls);
+        for (gather, values, nulls) in &mut self.nums {
+            self.tile.gather(gather, values, nulls);
         }
         self.tile.clear();
     }
@@ -636,11 +597,8 @@ impl Rows {
                             Arc::new(renew(b, StringBuilder::with_capacity(n, 0)).finish())
                         }
                     },
-                    Slot::Num(k) => Arc::new(
-                        renew(&mut self.nums[k].1, Float64Builder::with_capacity(n)).finish(),
-                    ),
-                    Slot::Plain(k) => {
-                        let (_, values, nulls) = &mut self.plain[k];
+                    Slot::Num(k) => {
+                        let (_, values, nulls) = &mut self.nums[k];
                         let values = std::mem::replace(values, Vec::with_capacity(n));
                         let nulls = std::mem::replace(nulls, NullBufferBuilder::new(n)).finish();
                         Arc::new(Float64Array::new(values.into(), nulls))

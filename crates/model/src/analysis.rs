@@ -2,10 +2,14 @@
 //! given values), static margins, neutral and manoeuvre points, trim, stick forces, tail
 //! sizing, lateral derivatives and equilibria. Pure: no I/O, no printing.
 //!
-//! The result is a flat record whose field names are the `--json` keys and, later, the
-//! Parquet column names; [`crate::outputs::OUTPUTS`] gives each one's unit and meaning.
+//! The result is a flat record whose field names are the `--json` keys and the Parquet column
+//! names. Each output is declared once, in the [`Analysis`] record below (or in the record it
+//! embeds): its line gives the field, its report group, unit, meaning, equation and default-set
+//! membership, and [`crate::outputs`] derives the rest. Adding an output is adding its line
+//! and computing it in [`analyze_into`].
 
 use crate::aircraft::{Aircraft, Fuselage, FuselageShape, MachEffects};
+use crate::outputs::record;
 use crate::physics::atmosphere::{self, G0};
 use crate::physics::dynamics::rotate_lateral_derivatives;
 use crate::physics::lateral::{self, LateralDerivatives, LateralGeometry};
@@ -25,123 +29,128 @@ pub struct Condition {
     pub altitude: f64,
 }
 
-/// Every result of [`analyze`]. `None` (JSON `null`) where a quantity does not exist for this
-/// aircraft or condition (no trim speed, single engine, rigid wing, singular equations).
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
-pub struct Analysis {
-    // Condition
-    pub speed: f64,
-    pub altitude: f64,
-    pub density: f64,
-    pub mach: f64,
-    pub dynamic_pressure: f64,
-    pub mu: f64,
-    pub cl_trim: f64,
-    pub cd_trim: f64,
-    pub climb_angle_deg: f64,
-    pub thrust_trim: f64,
-    pub thrust_available: f64,
-    pub throttle_trim: f64,
-    // Geometry
-    pub aspect_ratio: f64,
-    pub sh_over_s: f64,
-    pub sv_over_s: f64,
-    pub tail_volume_h: f64,
-    pub tail_volume_v: f64,
-    pub v_h_star: f64,
-    pub v_v: f64,
-    pub downwash_gradient: f64,
-    pub k2: f64,
-    // Sweep and Mach number
-    pub cl_alpha_wf: f64,
-    pub cl_alpha_h: f64,
-    pub cy_beta_v: f64,
-    pub x_lwf_mac: f64,
-    pub drag_divergence_mach: f64,
-    pub cd_wave: f64,
-    // Longitudinal derivatives
-    pub cl_alpha: f64,
-    pub cd_alpha: f64,
-    pub cm_alpha: f64,
-    pub cm_0: f64,
-    pub cl_eta: f64,
-    pub cm_eta: f64,
-    pub cm_q: f64,
-    pub cl_q: f64,
-    pub cm_alpha_dot: f64,
-    pub cl_alpha_dot: f64,
-    pub cl_v: f64,
-    pub cd_v: f64,
-    pub cm_v: f64,
-    // Static stability
-    pub x_cg_mac: f64,
-    pub x_np_mac: f64,
-    pub x_np_free_mac: f64,
-    pub x_mp_mac: f64,
-    pub x_mp_free_mac: f64,
-    pub x_np_m: f64,
-    pub static_margin: f64,
-    pub static_margin_free: f64,
-    pub delta_free: f64,
-    pub cl_alpha_free: f64,
-    // Trim and forces
-    pub alpha_trim_deg: f64,
-    pub eta_trim_deg: f64,
-    pub eta_trim_tail_aft_deg: f64,
-    pub stabilizer_trim_deg: f64,
-    pub elevator_per_g_deg: f64,
-    pub stick_force: f64,
-    pub stick_force_gradient: f64,
-    pub trim_speed: Option<f64>,
-    pub stick_force_per_g: f64,
-    pub trim_tab_deg: Option<f64>,
-    // Tail sizing
-    pub sh_over_s_stability_limit: Option<f64>,
-    pub sh_over_s_control_limit: Option<f64>,
-    pub sh_over_s_min: Option<f64>,
-    pub cg_forward_limit_mac: f64,
-    pub cg_aft_limit_mac: f64,
-    /// Lateral derivatives used (stability axes, half span): `cy_beta` … `cn_zeta`.
-    #[serde(flatten)]
-    pub lateral: LateralDerivatives,
-    // Lateral derivatives by component (estimates)
-    #[serde(flatten)]
-    pub parts: ComponentColumns,
-    // Lateral equilibria
-    pub spiral_criterion: f64,
-    pub rudder_per_sideslip: f64,
-    pub sideslip_zeta_per_beta: Option<f64>,
-    pub sideslip_xi_per_beta: Option<f64>,
-    pub sideslip_phi_per_beta: Option<f64>,
-    pub engine_out_beta_deg: Option<f64>,
-    pub engine_out_zeta_deg: Option<f64>,
-    pub engine_out_xi_deg: Option<f64>,
-    pub engine_out_bank_phi_deg: Option<f64>,
-    pub engine_out_bank_zeta_deg: Option<f64>,
-    pub engine_out_bank_xi_deg: Option<f64>,
-    pub roll_rate_per_aileron: f64,
-    pub roll_rate_max_deg_s: f64,
-    pub aileron_reversal_speed: Option<f64>,
-    pub foot_force_per_sideslip: f64,
-    pub aileron_force_per_deflection: f64,
-    pub turn_load_factor: f64,
-    pub turn_bank_deg: f64,
-    pub turn_eta_deg: f64,
-    pub turn_xi_deg: Option<f64>,
-    pub turn_zeta_deg: Option<f64>,
-    /// Linear models, modes and handling-quality levels (chapter 4).
-    #[serde(flatten)]
-    pub dynamics: crate::dynamic_analysis::DynamicsColumns,
-    /// Derivatives taken from the file instead of estimated.
-    pub given_derivatives: Vec<&'static str>,
-    /// Results outside the usual range, in words.
-    pub warnings: Vec<String>,
+record! {
+    /// Every result of [`analyze`]. `None` (JSON `null`) where a quantity does not exist for this
+    /// aircraft or condition (no trim speed, single engine, rigid wing, singular equations).
+    #[derive(Debug, Clone, PartialEq, Default)]
+    pub struct Analysis {
+        // Condition
+        speed: f64 => (Condition, "m/s", "true airspeed V", "", default, always);
+        altitude: f64 => (Condition, "m", "geopotential altitude H", "ISA", default, always);
+        density: f64 => (Condition, "kg/m^3", "air density ρ", "ISA", always);
+        mach: f64 => (Condition, "-", "Mach number V/a", "ISA", default, always);
+        dynamic_pressure: f64 => (Condition, "Pa", "dynamic pressure q̄ = ρV²/2", "", always);
+        mu: f64 => (Condition, "-", "normalised mass µ = 2m/(ρ S lµ)", "3.41");
+        cl_trim: f64 => (Condition, "-", "lift coefficient of level flight 2G/(ρV²S)", "3.27", default, always);
+        cd_trim: f64 => (Condition, "-", "drag coefficient CD0 + CL²/(πΛe) + CDw", "polar; Lock");
+        climb_angle_deg: f64 => (Condition, "deg", "climb angle γ0 of the trimmed flight", "4.1");
+        thrust_trim: f64 => (Condition, "N", "thrust for the trimmed flight (W sinγ0 + D)/cos(αTr + σ)", "2.36");
+        thrust_available: f64 => (Condition, "N", "maximum thrust F0 (ρ/ρ0)^nρ (V/V0)^nV at this condition", "4.13");
+        throttle_trim: f64 => (Condition, "-", "throttle δT = F/Fmax of the trimmed flight", "4.16");
+        // Geometry
+        aspect_ratio: f64 => (Geometry, "-", "wing aspect ratio Λ = b²/S", "");
+        sh_over_s: f64 => (Geometry, "-", "horizontal-tail area ratio SH/S", "", default);
+        sv_over_s: f64 => (Geometry, "-", "vertical-tail area ratio SV/S", "", default);
+        tail_volume_h: f64 => (Geometry, "-", "geometric horizontal-tail volume SH·r*H/(S·lµ)", "", default);
+        tail_volume_v: f64 => (Geometry, "-", "geometric vertical-tail volume SV·r*V/(S·b)", "", default);
+        v_h_star: f64 => (Geometry, "-", "lecture tail volume V*H = SH qH r*H/(S q lµ)", "3.13");
+        v_v: f64 => (Geometry, "-", "lecture fin volume VV = SV rV qV/(S s q), half span", "3.76");
+        downwash_gradient: f64 => (Geometry, "-", "downwash gradient ∂αD/∂α used", "3.3");
+        k2: f64 => (Geometry, "-", "fuselage apparent-mass factor k2 used", "3.72");
+        // Sweep and Mach number
+        cl_alpha_wf: f64 => (SweepMach, "1/rad", "wing-fuselage lift slope (CLα)WF at this Mach number (Helmbold–DATCOM)", "3.3; DATCOM 4.1.3.2");
+        cl_alpha_h: f64 => (SweepMach, "1/rad", "horizontal-tail lift slope (CLα)H at this Mach number", "3.3; DATCOM 4.1.3.2");
+        cy_beta_v: f64 => (SweepMach, "1/rad", "fin side-force slope (CYβ)V at this Mach number", "3.66c; DATCOM 4.1.3.2");
+        x_lwf_mac: f64 => (SweepMach, "-", "wing-fuselage neutral point xLWF/lµ with the measured Mach effects", "3.17");
+        drag_divergence_mach: f64 => (SweepMach, "-", "drag-divergence Mach number at the trim CL (Korn equation)", "Korn; Mason");
+        cd_wave: f64 => (SweepMach, "-", "wave drag 20 (M − Mcrit)⁴ in cd_trim", "Lock");
+        // Longitudinal derivatives
+        cl_alpha: f64 => (LongitudinalDerivatives, "1/rad", "lift slope CLα", "3.3", default);
+        cd_alpha: f64 => (LongitudinalDerivatives, "1/rad", "drag due to angle of attack CDα = 2CL CLα/(πΛe)", "polar");
+        cm_alpha: f64 => (LongitudinalDerivatives, "1/rad", "pitch stiffness Cmα", "3.16", default);
+        cm_0: f64 => (LongitudinalDerivatives, "-", "zero-lift pitching moment (Cm0)η=0", "3.21");
+        cl_eta: f64 => (LongitudinalDerivatives, "1/rad", "lift due to elevator CLη", "3.27");
+        cm_eta: f64 => (LongitudinalDerivatives, "1/rad", "elevator power Cmη", "3.29");
+        cm_q: f64 => (LongitudinalDerivatives, "-", "pitch damping Cmq per q·lµ/V", "3.37", default);
+        cl_q: f64 => (LongitudinalDerivatives, "-", "lift due to pitch rate CLq per q·lµ/V", "3.130");
+        cm_alpha_dot: f64 => (LongitudinalDerivatives, "-", "Cmα̇ per α̇·lµ/V (downwash lag)", "Etkin 5.5");
+        cl_alpha_dot: f64 => (LongitudinalDerivatives, "-", "CLα̇ per α̇·lµ/V (downwash lag)", "Etkin 5.5");
+        cl_v: f64 => (SweepMach, "s/m", "∂CL/∂V at constant α: given, or compressibility CL·M/((1 − M²)a) (Prandtl–Glauert)", "4.17");
+        cd_v: f64 => (SweepMach, "s/m", "∂CD/∂V at constant α: given, or from the wave drag and the lift change with Mach", "4.17");
+        cm_v: f64 => (SweepMach, "s/m", "∂Cm/∂V at constant α, η: given, or from the Mach dependence of the moment model", "4.17");
+        // Static stability
+        x_cg_mac: f64 => (StaticStability, "-", "CG position xcg/lµ aft of the MAC leading edge", "");
+        x_np_mac: f64 => (StaticStability, "-", "neutral point, stick fixed, xnp/lµ", "3.17", default);
+        x_np_free_mac: f64 => (StaticStability, "-", "neutral point, stick free, xnp,free/lµ", "3.34", default);
+        x_mp_mac: f64 => (StaticStability, "-", "manoeuvre point, stick fixed, xmp/lµ", "3.42", default);
+        x_mp_free_mac: f64 => (StaticStability, "-", "manoeuvre point, stick free", "3.43");
+        x_np_m: f64 => (StaticStability, "m", "neutral point aft of the datum", "3.17");
+        static_margin: f64 => (StaticStability, "-", "static margin σ = (xnp − xcg)/lµ = −∂Cm/∂CL", "3.18", default);
+        static_margin_free: f64 => (StaticStability, "-", "stick-free static margin (xnp,free − xcg)/lµ", "3.34", default);
+        delta_free: f64 => (StaticStability, "-", "free-elevator factor δfree = 1 − (∂αH/∂η)Ch,α/Ch,η", "3.34");
+        cl_alpha_free: f64 => (StaticStability, "1/rad", "lift slope with free elevator (CLα)free", "3.34");
+        // Trim and forces
+        alpha_trim_deg: f64 => (Trim, "deg", "trim angle of attack from the zero-lift line", "3.27", default, always);
+        eta_trim_deg: f64 => (Trim, "deg", "trim elevator angle (+ trailing edge down)", "3.28", default);
+        eta_trim_tail_aft_deg: f64 => (Trim, "deg", "trim elevator, tail-aft approximation", "3.29");
+        stabilizer_trim_deg: f64 => (Trim, "deg", "stabilizer setting εH for trim with η = 0", "3.30");
+        elevator_per_g_deg: f64 => (Trim, "deg", "elevator per load factor in a pull-up Δη/Δn", "3.40");
+        stick_force: f64 => (Trim, "N", "stick force in trimmed level flight FH", "3.49");
+        stick_force_gradient: f64 => (Trim, "N s/m", "stick-force gradient dFH/dV", "3.51", default);
+        trim_speed: Option<f64> => (Trim, "m/s", "trim speed V0 (FH = 0); null when none exists", "3.50", default);
+        stick_force_per_g: f64 => (Trim, "N", "pull-up stick force per load factor ΔFH/Δn", "3.58", default);
+        trim_tab_deg: Option<f64> => (Trim, "deg", "trim-tab angle for FH = 0; null without ch_tab", "3.59");
+        // Tail sizing
+        sh_over_s_stability_limit: Option<f64> => (TailSizing, "-", "SH/S of the stability limit at this CG with σmin", "3.24", default);
+        sh_over_s_control_limit: Option<f64> => (TailSizing, "-", "SH/S of the controllability limit at this CG (flaps, (CLH)min)", "3.25", default);
+        sh_over_s_min: Option<f64> => (TailSizing, "-", "minimal SH/S for the required CG range", "Fig. 3.7", default);
+        cg_forward_limit_mac: f64 => (TailSizing, "-", "most forward CG of this tail (controllability)", "3.25", default);
+        cg_aft_limit_mac: f64 => (TailSizing, "-", "most aft CG of this tail (stability with σmin)", "3.24", default);
+        /// Lateral derivatives used (stability axes, half span): `cy_beta` … `cn_zeta`.
+        lateral: LateralDerivatives => (flatten);
+        parts: ComponentColumns => (flatten);
+        // Lateral equilibria
+        spiral_criterion: f64 => (LateralEquilibria, "1/rad", "Clβ Cnr − Cnβ Clr; > 0 spiral stable", "4.58", default);
+        rudder_per_sideslip: f64 => (LateralEquilibria, "-", "rudder per sideslip ζ/β of the yaw-only equilibrium", "3.81");
+        sideslip_zeta_per_beta: Option<f64> => (LateralEquilibria, "-", "steady sideslip: rudder per sideslip ζ/β", "3.110");
+        sideslip_xi_per_beta: Option<f64> => (LateralEquilibria, "-", "steady sideslip: aileron per sideslip ξ/β", "3.110");
+        sideslip_phi_per_beta: Option<f64> => (LateralEquilibria, "-", "steady sideslip: bank per sideslip Φ/β", "3.115");
+        engine_out_beta_deg: Option<f64> => (LateralEquilibria, "deg", "starboard engine out, wings level: sideslip", "3.117");
+        engine_out_zeta_deg: Option<f64> => (LateralEquilibria, "deg", "starboard engine out, wings level: rudder", "3.118", default);
+        engine_out_xi_deg: Option<f64> => (LateralEquilibria, "deg", "starboard engine out, wings level: aileron", "3.119");
+        engine_out_bank_phi_deg: Option<f64> => (LateralEquilibria, "deg", "starboard engine out, zero sideslip: bank", "3.121");
+        engine_out_bank_zeta_deg: Option<f64> => (LateralEquilibria, "deg", "starboard engine out, zero sideslip: rudder", "3.121");
+        engine_out_bank_xi_deg: Option<f64> => (LateralEquilibria, "deg", "starboard engine out, zero sideslip: aileron", "3.121");
+        roll_rate_per_aileron: f64 => (LateralEquilibria, "1/s", "steady roll rate per aileron angle p/ξ (with reversal)", "3.94, 3.97", default);
+        roll_rate_max_deg_s: f64 => (LateralEquilibria, "deg/s", "steady roll rate at full aileron (magnitude sign as p/ξ)", "3.94");
+        aileron_reversal_speed: Option<f64> => (LateralEquilibria, "m/s", "aileron-reversal speed (TAS); null for a rigid wing", "3.97");
+        foot_force_per_sideslip: f64 => (LateralEquilibria, "N/rad", "pedal force per sideslip dFF/dβ", "3.86");
+        aileron_force_per_deflection: f64 => (LateralEquilibria, "N/rad", "aileron stick force per aileron angle", "3.98");
+        turn_load_factor: f64 => (LateralEquilibria, "-", "load factor n of the steady turn", "3.128");
+        turn_bank_deg: f64 => (LateralEquilibria, "deg", "bank angle of the steady turn, arccos(1/n)", "3.128");
+        turn_eta_deg: f64 => (LateralEquilibria, "deg", "elevator in the steady turn (trim + Δη)", "3.136");
+        turn_xi_deg: Option<f64> => (LateralEquilibria, "deg", "aileron in the steady turn, β = 0", "3.141");
+        turn_zeta_deg: Option<f64> => (LateralEquilibria, "deg", "rudder in the steady turn, β = 0", "3.141");
+        /// Linear models, modes and handling-quality levels (chapter 4).
+        dynamics: crate::dynamic_analysis::DynamicsColumns => (flatten);
+        /// Derivatives taken from the file instead of estimated.
+        given_derivatives: Vec<&'static str> => (Provenance, "", "derivatives taken from the file", "");
+        /// Results outside the usual range, in words.
+        warnings: Vec<String> => (Provenance, "", "results outside the usual range, in words", "");
+    }
+}
+
+/// `analyze --json`: every output under its key, in record order ([`crate::outputs`]).
+impl Serialize for Analysis {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        crate::outputs::serialize_record(self, crate::outputs::analysis_columns(), ser)
+    }
 }
 
 macro_rules! component_columns {
     ($( $d:ident => $f:ident, $w:ident, $v:ident; )*) => {
         /// Fuselage, wing and fin parts of each lateral derivative estimate.
-        #[derive(Debug, Clone, PartialEq, Default, Serialize)]
+        #[derive(Debug, Clone, PartialEq, Default)]
         pub struct ComponentColumns { $( pub $f: f64, pub $w: f64, pub $v: f64, )* }
         impl ComponentColumns {
             fn from(e: &lateral::LateralEstimates) -> Self {
@@ -150,19 +159,45 @@ macro_rules! component_columns {
             /// (derivative, fuselage key, wing key, fin key) of every component column.
             pub const KEYS: &'static [(&'static str, &'static str, &'static str, &'static str)] =
                 &[ $( (stringify!($d), stringify!($f), stringify!($w), stringify!($v)), )* ];
-            /// One component column: its byte offset in the record and an accessor of the
-            /// same field (which fixes its type for the column reader).
-            pub fn field(key: &str) -> Option<(usize, fn(&ComponentColumns) -> &f64)> {
-                use std::mem::offset_of;
-                match key {
-                    $( stringify!($f) => Some((offset_of!(ComponentColumns, $f), |c| &c.$f)),
-                       stringify!($w) => Some((offset_of!(ComponentColumns, $w), |c| &c.$w)),
-                       stringify!($v) => Some((offset_of!(ComponentColumns, $v), |c| &c.$v)), )*
-                    _ => None,
-                }
+        }
+        /// Each part has the unit and equation of its derivative ([`LateralDerivatives`]).
+        impl crate::outputs::Record for ComponentColumns {
+            fn columns<R: 'static>(
+                path: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+                out: &mut Vec<crate::outputs::Column<R>>,
+            ) {
+                let derivatives = <LateralDerivatives as crate::outputs::Record>::outputs();
+                $(
+                    let d = derivatives
+                        .iter()
+                        .find(|o| o.key == stringify!($d))
+                        .expect("every component's derivative is an output");
+                    component_part(out, d, stringify!($f), "fuselage", move |r| &path(r).$f);
+                    component_part(out, d, stringify!($w), "wing", move |r| &path(r).$w);
+                    component_part(out, d, stringify!($v), "fin", move |r| &path(r).$v);
+                )*
             }
         }
     };
+}
+
+/// The column of one component part `key` of the derivative `d`.
+fn component_part<R: 'static>(
+    out: &mut Vec<crate::outputs::Column<R>>,
+    d: &crate::outputs::Output,
+    key: &'static str,
+    part: &str,
+    get: impl for<'a> Fn(&'a R) -> &'a f64 + Copy + Send + Sync + 'static,
+) {
+    out.push(crate::outputs::Column {
+        output: crate::outputs::Output {
+            key: key.to_string(),
+            description: format!("{part} part of {}", d.description),
+            marks: crate::outputs::Marks::NONE,
+            ..d.clone()
+        },
+        read: <f64 as crate::outputs::Field>::read(get),
+    });
 }
 
 component_columns! {

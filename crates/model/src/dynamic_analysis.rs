@@ -4,73 +4,89 @@
 
 use crate::aircraft::{AircraftClass, InertiaForm};
 use crate::handling::{self, Category, Rating};
+use crate::outputs::{self, Column, Group, Marks, Output, OutputKind, Read, Record};
 use crate::physics::dynamics::{Angle, LateralInputs, LinearModel, LongitudinalInputs};
 use crate::physics::eigen;
 use crate::physics::modes::{self, LateralSlots, LongitudinalSlots, Mode};
-use serde::ser::{Serialize, SerializeMap, Serializer};
 
-/// Per-mode columns: suffix, unit, meaning. `<mode>_<suffix>` for `<mode>` in
-/// `sp`, `ph`, `dr`, `roll`, `spiral`.
-pub const MODE_FIELDS: &[(&str, &str, &str)] = &[
+/// Per-mode columns: suffix, unit, meaning, and the modes for which the column is in the
+/// default set. `<mode>_<suffix>` for `<mode>` in `sp`, `ph`, `dr`, `roll`, `spiral`.
+pub const MODE_FIELDS: &[(&str, &str, &str, &[&str])] = &[
     (
         "eig_re",
         "1/s",
         "real part σ of the pole (upper pole of a pair; less stable of two real poles)",
+        &[],
     ),
-    ("eig_im", "rad/s", "imaginary part ω of the pole (≥ 0)"),
+    ("eig_im", "rad/s", "imaginary part ω of the pole (≥ 0)", &[]),
     (
         "omega0",
         "rad/s",
         "natural frequency ω0 = √(σ² + ω²) (Eq. 4.28); √(s1 s2) for two real poles",
+        &["sp", "ph", "dr"],
     ),
-    ("damping", "-", "damping ratio D = −σ/ω0 (Eq. 4.27)"),
-    ("period", "s", "period 2π/ω of the oscillation"),
+    (
+        "damping",
+        "-",
+        "damping ratio D = −σ/ω0 (Eq. 4.27)",
+        &["sp", "ph", "dr"],
+    ),
+    ("period", "s", "period 2π/ω of the oscillation", &[]),
     (
         "time_to_half",
         "s",
         "time to half amplitude ln2/(−σ) (stable)",
+        &[],
     ),
     (
         "time_to_double",
         "s",
         "time to double amplitude ln2/σ (unstable)",
+        &["spiral"],
     ),
     (
         "time_constant",
         "s",
         "time constant −1/s of an aperiodic stable pole",
+        &["roll"],
     ),
     (
         "ambiguous",
         "bool",
         "mode identity ambiguous (another assignment fits nearly as well)",
+        &[],
     ),
     (
         "eig_re_approx",
         "1/s",
         "real part of the lecture's approximate pole",
+        &[],
     ),
     (
         "eig_im_approx",
         "rad/s",
         "imaginary part of the lecture's approximate pole",
+        &[],
     ),
     (
         "omega0_approx",
         "rad/s",
         "natural frequency of the lecture's approximation",
+        &[],
     ),
     (
         "damping_approx",
         "-",
         "damping ratio of the lecture's approximation",
+        &[],
     ),
     (
         "level",
         "-",
         "handling-quality level 1–3, 4 = worse than Level 3 (MIL-F-8785C)",
+        &["sp", "ph", "dr", "roll", "spiral"],
     ),
-    ("level_reason", "", "the limit that decided the level"),
+    ("level_reason", "", "the limit that decided the level", &[]),
 ];
 
 /// Mode name, prefix and approximation equation.
@@ -455,76 +471,160 @@ pub fn lateral_inertia(
     }
 }
 
-/// `<mode>_<field>` keys, built once (in `MODE_FIELDS` order).
-fn mode_keys() -> &'static [Vec<String>] {
-    static KEYS: std::sync::OnceLock<Vec<Vec<String>>> = std::sync::OnceLock::new();
-    KEYS.get_or_init(|| {
-        MODES
-            .iter()
-            .map(|(p, _, _)| {
-                MODE_FIELDS
-                    .iter()
-                    .map(|(f, _, _)| format!("{p}_{f}"))
-                    .collect()
-            })
-            .collect()
-    })
-}
-
 /// The level reason of a mode not rated (its identity is ambiguous).
 pub const NOT_RATED: &str = "not rated: mode identity ambiguous";
 
-/// A level reason, formatted only when a serializer asks for the text (`collect_str`).
-struct LazyReason<'a>(Option<&'a Rating>);
-
-impl Serialize for LazyReason<'_> {
-    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
-        match self.0 {
-            Some(r) => ser.collect_str(&r.reason),
-            None => ser.serialize_str(NOT_RATED),
+/// The outputs of the dynamics in the order of [`SCALAR_FIELDS`], then every mode's
+/// [`MODE_FIELDS`] in the order of [`MODES`].
+impl Record for DynamicsColumns {
+    fn columns<R: 'static>(
+        path: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+        out: &mut Vec<Column<R>>,
+    ) {
+        let mut scalar = |key: &'static str, kind: OutputKind, read: Read<R>, marks: Marks| {
+            let (_, unit, description, equation) = SCALAR_FIELDS
+                .iter()
+                .find(|f| f.0 == key)
+                .copied()
+                .expect("every dynamics output is in SCALAR_FIELDS");
+            out.push(Column {
+                output: Output {
+                    key: key.to_string(),
+                    kind,
+                    unit,
+                    description: description.to_string(),
+                    equation,
+                    group: Group::Dynamics,
+                    marks,
+                },
+                read,
+            });
+        };
+        let m44 = OutputKind::Matrix(4, 4);
+        let m42 = OutputKind::Matrix(4, 2);
+        let none = Marks::NONE;
+        scalar(
+            "a_long",
+            m44,
+            outputs::matrix(move |r| &path(r).long.a),
+            none,
+        );
+        scalar(
+            "b_long",
+            m42,
+            outputs::matrix(move |r| &path(r).long.b),
+            none,
+        );
+        scalar("a_lat", m44, outputs::matrix(move |r| &path(r).lat.a), none);
+        scalar("b_lat", m42, outputs::matrix(move |r| &path(r).lat.b), none);
+        let num = OutputKind::Number;
+        let flag = OutputKind::Bool;
+        let text = OutputKind::Text;
+        let roll_tc = move |r: &R| Some(path(r).roll_time_constant_approx);
+        scalar(
+            "roll_time_constant_approx",
+            num,
+            outputs::number(roll_tc),
+            none,
+        );
+        let coupled = Read::Bool(Box::new(move |r: &R| path(r).roll_spiral_coupled));
+        scalar("roll_spiral_coupled", flag, coupled, none);
+        let phi_beta = move |r: &R| path(r).dr_phi_over_beta;
+        scalar("dr_phi_over_beta", num, outputs::number(phi_beta), none);
+        scalar(
+            "n_alpha",
+            num,
+            outputs::number(move |r: &R| Some(path(r).n_alpha)),
+            none,
+        );
+        scalar(
+            "cap",
+            num,
+            outputs::number(move |r: &R| path(r).cap),
+            Marks::DEFAULT,
+        );
+        let cs25 = Read::Bool(Box::new(move |r: &R| path(r).sp_damping_cs25_ok));
+        scalar("sp_damping_cs25_ok", flag, cs25, none);
+        let mil9490 = Read::Bool(Box::new(move |r: &R| path(r).sp_damping_mil9490_ok));
+        scalar("sp_damping_mil9490_ok", flag, mil9490, none);
+        let overall = Read::Level(Box::new(move |r: &R| Some(path(r).level_overall)));
+        scalar("level_overall", OutputKind::Level, overall, Marks::DEFAULT);
+        let category = Read::Word(Box::new(move |r: &R| path(r).flight_category.as_str()));
+        scalar("flight_category", text, category, none);
+        let class = Read::Word(Box::new(move |r: &R| path(r).aircraft_class.as_str()));
+        scalar("aircraft_class", text, class, none);
+        let long = Read::Word(Box::new(move |r: &R| path(r).eigen_method_long));
+        scalar("eigen_method_long", text, long, none);
+        let lat = Read::Word(Box::new(move |r: &R| path(r).eigen_method_lat));
+        scalar("eigen_method_lat", text, lat, none);
+        for (m, (prefix, name, approx_eq)) in MODES.iter().enumerate() {
+            for (suffix, unit, desc, default_for) in MODE_FIELDS {
+                let equation = if suffix.ends_with("approx") {
+                    approx_eq
+                } else if suffix.starts_with("level") {
+                    "8785C"
+                } else {
+                    "4.21"
+                };
+                let (kind, read) = mode_reader(m, suffix, path);
+                let marks = if default_for.contains(prefix) {
+                    Marks::DEFAULT
+                } else {
+                    Marks::NONE
+                };
+                out.push(Column {
+                    output: Output {
+                        key: format!("{prefix}_{suffix}"),
+                        kind,
+                        unit,
+                        description: format!("{name}: {desc}"),
+                        equation,
+                        group: Group::Dynamics,
+                        marks,
+                    },
+                    read,
+                });
+            }
         }
     }
 }
 
-impl Serialize for DynamicsColumns {
-    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
-        let mut m = ser.serialize_map(None)?;
-        m.serialize_entry("a_long", &self.long.a)?;
-        m.serialize_entry("b_long", &self.long.b)?;
-        m.serialize_entry("a_lat", &self.lat.a)?;
-        m.serialize_entry("b_lat", &self.lat.b)?;
-        let keys = mode_keys();
-        for (mk, mc) in keys.iter().zip(&self.modes) {
-            let e = &mc.exact;
-            let a = &mc.approx;
-            m.serialize_entry(&mk[0], &e.eig_re)?;
-            m.serialize_entry(&mk[1], &e.eig_im)?;
-            m.serialize_entry(&mk[2], &e.omega0)?;
-            m.serialize_entry(&mk[3], &e.damping)?;
-            m.serialize_entry(&mk[4], &e.period())?;
-            m.serialize_entry(&mk[5], &e.time_to_half)?;
-            m.serialize_entry(&mk[6], &e.time_to_double)?;
-            m.serialize_entry(&mk[7], &e.time_constant)?;
-            m.serialize_entry(&mk[8], &e.ambiguous)?;
-            m.serialize_entry(&mk[9], &a.eig_re)?;
-            m.serialize_entry(&mk[10], &a.eig_im)?;
-            m.serialize_entry(&mk[11], &a.omega0)?;
-            m.serialize_entry(&mk[12], &a.damping)?;
-            m.serialize_entry(&mk[13], &mc.rating.as_ref().map(|r| r.level))?;
-            m.serialize_entry(&mk[14], &LazyReason(mc.rating.as_ref()))?;
-        }
-        m.serialize_entry("roll_time_constant_approx", &self.roll_time_constant_approx)?;
-        m.serialize_entry("roll_spiral_coupled", &self.roll_spiral_coupled)?;
-        m.serialize_entry("dr_phi_over_beta", &self.dr_phi_over_beta)?;
-        m.serialize_entry("n_alpha", &self.n_alpha)?;
-        m.serialize_entry("cap", &self.cap)?;
-        m.serialize_entry("sp_damping_cs25_ok", &self.sp_damping_cs25_ok)?;
-        m.serialize_entry("sp_damping_mil9490_ok", &self.sp_damping_mil9490_ok)?;
-        m.serialize_entry("level_overall", &self.level_overall)?;
-        m.serialize_entry("flight_category", self.flight_category.as_str())?;
-        m.serialize_entry("aircraft_class", self.aircraft_class.as_str())?;
-        m.serialize_entry("eigen_method_long", self.eigen_method_long)?;
-        m.serialize_entry("eigen_method_lat", self.eigen_method_lat)?;
-        m.end()
+/// The reader of field `suffix` ([`MODE_FIELDS`]) of mode `m`.
+fn mode_reader<R: 'static>(
+    m: usize,
+    suffix: &str,
+    path: impl for<'a> Fn(&'a R) -> &'a DynamicsColumns + Copy + Send + Sync + 'static,
+) -> (OutputKind, Read<R>) {
+    let exact = outputs::path(move |r: &R| &path(r).modes[m].exact);
+    let approx = outputs::path(move |r: &R| &path(r).modes[m].approx);
+    let n = OutputKind::Number;
+    match suffix {
+        "eig_re" => (n, outputs::number(move |r: &R| Some(exact(r).eig_re))),
+        "eig_im" => (n, outputs::number(move |r: &R| Some(exact(r).eig_im))),
+        "omega0" => (n, outputs::number(move |r: &R| exact(r).omega0)),
+        "damping" => (n, outputs::number(move |r: &R| exact(r).damping)),
+        "period" => (n, outputs::number(move |r: &R| exact(r).period())),
+        "time_to_half" => (n, outputs::number(move |r: &R| exact(r).time_to_half)),
+        "time_to_double" => (n, outputs::number(move |r: &R| exact(r).time_to_double)),
+        "time_constant" => (n, outputs::number(move |r: &R| exact(r).time_constant)),
+        "ambiguous" => (
+            OutputKind::Bool,
+            Read::Bool(Box::new(move |r: &R| exact(r).ambiguous)),
+        ),
+        "eig_re_approx" => (n, outputs::number(move |r: &R| Some(approx(r).eig_re))),
+        "eig_im_approx" => (n, outputs::number(move |r: &R| Some(approx(r).eig_im))),
+        "omega0_approx" => (n, outputs::number(move |r: &R| approx(r).omega0)),
+        "damping_approx" => (n, outputs::number(move |r: &R| approx(r).damping)),
+        "level" => (
+            OutputKind::Level,
+            Read::Level(Box::new(move |r: &R| {
+                path(r).modes[m].rating.as_ref().map(|x| x.level)
+            })),
+        ),
+        "level_reason" => (
+            OutputKind::Text,
+            outputs::reason(move |r| path(r).modes[m].rating.as_ref().map(|x| &x.reason)),
+        ),
+        other => unreachable!("mode field `{other}` without a reader"),
     }
 }

@@ -1,6 +1,21 @@
-//! Names, units and meanings of every result of [`crate::analysis::Analysis`] — the `--json`
-//! keys and the Parquet column names. A test checks that this table and the serialized record
-//! list the same keys, so help, schema and data cannot drift apart.
+//! Every result of one analysis, declared once.
+//!
+//! A result record ([`crate::analysis::Analysis`] and the records it is made of) is written
+//! with `record!`: one line per output gives the field, its type, its report group, unit,
+//! meaning, lecture equation and whether it is in the default column set. From that one line
+//! follow the struct field, the output's entry in [`outputs`] (help, `schemas/`, Parquet
+//! field metadata), its reader ([`Read`]: how the study runner gathers its column and how
+//! `analyze --json` serializes it) and its place in the text report. Records the macro does
+//! not write (the dynamics' modes and matrices, the lateral derivatives' component parts)
+//! implement [`Record`] by hand from their own tables.
+//!
+//! Readers are closures reached from the root record through a path closure, so a column is
+//! read without `unsafe` and without a call per value: a number column gathers a tile of
+//! records in one call ([`Read::Number`]).
+
+use crate::handling::Reason;
+use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
+use std::sync::LazyLock;
 
 /// Storage kind of an output (the Arrow type of its column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -10,617 +25,555 @@ pub enum OutputKind {
     /// UInt8 (handling-quality levels).
     Level,
     Bool,
-    /// Utf8 (reasons, names; lists joined).
+    /// Utf8 (reasons, names; lists joined with `; `).
     Text,
     /// A rows × cols matrix, stored as one Float64 column per element `<key>_<i>_<j>`.
     Matrix(usize, usize),
 }
 
-/// The kind of an output key (one rule set, used by the schema and the Parquet sink).
-pub fn kind_of(key: &str) -> OutputKind {
-    match key {
-        "a_long" | "a_lat" => OutputKind::Matrix(4, 4),
-        "b_long" | "b_lat" => OutputKind::Matrix(4, 2),
-        "roll_spiral_coupled" | "sp_damping_cs25_ok" | "sp_damping_mil9490_ok" => OutputKind::Bool,
-        "level_overall" => OutputKind::Level,
-        "flight_category" | "aircraft_class" | "eigen_method_long" | "eigen_method_lat"
-        | "given_derivatives" | "warnings" => OutputKind::Text,
-        k if k.ends_with("_ambiguous") => OutputKind::Bool,
-        k if k.ends_with("_level") => OutputKind::Level,
-        k if k.ends_with("_level_reason") => OutputKind::Text,
-        _ => OutputKind::Number,
+/// The topic an output belongs to: the text report's sections, in report order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    Condition,
+    Geometry,
+    SweepMach,
+    LongitudinalDerivatives,
+    StaticStability,
+    Trim,
+    TailSizing,
+    LateralEquilibria,
+    /// The lateral derivatives used, and their fuselage, wing and fin parts (a table of
+    /// their own in the report).
+    LateralDerivatives,
+    /// Linear models, modes and handling qualities (chapter 4; reported as tables).
+    Dynamics,
+    /// Where the numbers come from: given derivatives, warnings.
+    Provenance,
+}
+
+impl Group {
+    /// The groups the report lists output by output, in report order.
+    pub const LISTED: &'static [Group] = &[
+        Group::Condition,
+        Group::Geometry,
+        Group::SweepMach,
+        Group::LongitudinalDerivatives,
+        Group::StaticStability,
+        Group::Trim,
+        Group::TailSizing,
+        Group::LateralEquilibria,
+    ];
+
+    /// The report's section title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Group::Condition => "Flight condition",
+            Group::Geometry => "Geometry",
+            Group::SweepMach => "Sweep and Mach number (slopes at this Mach number)",
+            Group::LongitudinalDerivatives => {
+                "Longitudinal derivatives (per rad; rates per q·lµ/V)"
+            }
+            Group::StaticStability => "Static longitudinal stability (positions in MAC fractions)",
+            Group::Trim => "Trim and control forces",
+            Group::TailSizing => "Tail sizing (scissor plot, Fig. 3.7)",
+            Group::LateralEquilibria => "Lateral equilibria",
+            Group::LateralDerivatives => {
+                "Lateral derivatives (half-span reference; rates per p·s/V, r·s/V)"
+            }
+            Group::Dynamics => "Dynamics (chapter 4)",
+            Group::Provenance => "Provenance",
+        }
+    }
+
+    /// Whether the output is a chapter-4 result (a study's `analyses = ["dynamics"]`).
+    pub fn is_dynamics(self) -> bool {
+        self == Group::Dynamics
+    }
+}
+
+/// Set-membership marks of an output, written after its equation in `record!`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Marks {
+    /// In the default column set of a study.
+    pub default: bool,
+    /// Kept whatever a study's `analyses` (the flight condition).
+    pub always: bool,
+}
+
+impl Marks {
+    pub const NONE: Marks = Marks {
+        default: false,
+        always: false,
+    };
+    pub const DEFAULT: Marks = Marks {
+        default: true,
+        always: false,
+    };
+    pub const ALWAYS: Marks = Marks {
+        default: false,
+        always: true,
+    };
+
+    /// Both marks of `a` and `b`.
+    pub const fn and(self, b: Marks) -> Marks {
+        Marks {
+            default: self.default || b.default,
+            always: self.always || b.always,
+        }
     }
 }
 
 /// One output quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
+    /// The `--json` key and the Parquet column name (matrices: `<key>_<i>_<j>` per element).
     pub key: String,
+    pub kind: OutputKind,
     pub unit: &'static str,
     pub description: String,
     /// Lecture equation ([FM2]) or other source.
     pub equation: &'static str,
+    pub group: Group,
+    pub marks: Marks,
 }
 
-const BASE: &[(&str, &str, &str, &str)] = &[
-    ("speed", "m/s", "true airspeed V", ""),
-    ("altitude", "m", "geopotential altitude H", "ISA"),
-    ("density", "kg/m^3", "air density ρ", "ISA"),
-    ("mach", "-", "Mach number V/a", "ISA"),
-    ("dynamic_pressure", "Pa", "dynamic pressure q̄ = ρV²/2", ""),
-    ("mu", "-", "normalised mass µ = 2m/(ρ S lµ)", "3.41"),
-    (
-        "cl_trim",
-        "-",
-        "lift coefficient of level flight 2G/(ρV²S)",
-        "3.27",
-    ),
-    (
-        "cd_trim",
-        "-",
-        "drag coefficient CD0 + CL²/(πΛe) + CDw",
-        "polar; Lock",
-    ),
-    (
-        "climb_angle_deg",
-        "deg",
-        "climb angle γ0 of the trimmed flight",
-        "4.1",
-    ),
-    (
-        "thrust_trim",
-        "N",
-        "thrust for the trimmed flight (W sinγ0 + D)/cos(αTr + σ)",
-        "2.36",
-    ),
-    (
-        "thrust_available",
-        "N",
-        "maximum thrust F0 (ρ/ρ0)^nρ (V/V0)^nV at this condition",
-        "4.13",
-    ),
-    (
-        "throttle_trim",
-        "-",
-        "throttle δT = F/Fmax of the trimmed flight",
-        "4.16",
-    ),
-    ("aspect_ratio", "-", "wing aspect ratio Λ = b²/S", ""),
-    ("sh_over_s", "-", "horizontal-tail area ratio SH/S", ""),
-    ("sv_over_s", "-", "vertical-tail area ratio SV/S", ""),
-    (
-        "tail_volume_h",
-        "-",
-        "geometric horizontal-tail volume SH·r*H/(S·lµ)",
-        "",
-    ),
-    (
-        "tail_volume_v",
-        "-",
-        "geometric vertical-tail volume SV·r*V/(S·b)",
-        "",
-    ),
-    (
-        "v_h_star",
-        "-",
-        "lecture tail volume V*H = SH qH r*H/(S q lµ)",
-        "3.13",
-    ),
-    (
-        "v_v",
-        "-",
-        "lecture fin volume VV = SV rV qV/(S s q), half span",
-        "3.76",
-    ),
-    (
-        "downwash_gradient",
-        "-",
-        "downwash gradient ∂αD/∂α used",
-        "3.3",
-    ),
-    ("k2", "-", "fuselage apparent-mass factor k2 used", "3.72"),
-    (
-        "cl_alpha_wf",
-        "1/rad",
-        "wing-fuselage lift slope (CLα)WF at this Mach number (Helmbold–DATCOM)",
-        "3.3; DATCOM 4.1.3.2",
-    ),
-    (
-        "cl_alpha_h",
-        "1/rad",
-        "horizontal-tail lift slope (CLα)H at this Mach number",
-        "3.3; DATCOM 4.1.3.2",
-    ),
-    (
-        "cy_beta_v",
-        "1/rad",
-        "fin side-force slope (CYβ)V at this Mach number",
-        "3.66c; DATCOM 4.1.3.2",
-    ),
-    (
-        "x_lwf_mac",
-        "-",
-        "wing-fuselage neutral point xLWF/lµ with the measured Mach effects",
-        "3.17",
-    ),
-    (
-        "drag_divergence_mach",
-        "-",
-        "drag-divergence Mach number at the trim CL (Korn equation)",
-        "Korn; Mason",
-    ),
-    (
-        "cd_wave",
-        "-",
-        "wave drag 20 (M − Mcrit)⁴ in cd_trim",
-        "Lock",
-    ),
-    ("cl_alpha", "1/rad", "lift slope CLα", "3.3"),
-    (
-        "cd_alpha",
-        "1/rad",
-        "drag due to angle of attack CDα = 2CL CLα/(πΛe)",
-        "polar",
-    ),
-    ("cm_alpha", "1/rad", "pitch stiffness Cmα", "3.16"),
-    ("cm_0", "-", "zero-lift pitching moment (Cm0)η=0", "3.21"),
-    ("cl_eta", "1/rad", "lift due to elevator CLη", "3.27"),
-    ("cm_eta", "1/rad", "elevator power Cmη", "3.29"),
-    ("cm_q", "-", "pitch damping Cmq per q·lµ/V", "3.37"),
-    (
-        "cl_q",
-        "-",
-        "lift due to pitch rate CLq per q·lµ/V",
-        "3.130",
-    ),
-    (
-        "cm_alpha_dot",
-        "-",
-        "Cmα̇ per α̇·lµ/V (downwash lag)",
-        "Etkin 5.5",
-    ),
-    (
-        "cl_alpha_dot",
-        "-",
-        "CLα̇ per α̇·lµ/V (downwash lag)",
-        "Etkin 5.5",
-    ),
-    (
-        "cl_v",
-        "s/m",
-        "∂CL/∂V at constant α: given, or compressibility CL·M/((1 − M²)a) (Prandtl–Glauert)",
-        "4.17",
-    ),
-    (
-        "cd_v",
-        "s/m",
-        "∂CD/∂V at constant α: given, or from the wave drag and the lift change with Mach",
-        "4.17",
-    ),
-    (
-        "cm_v",
-        "s/m",
-        "∂Cm/∂V at constant α, η: given, or from the Mach dependence of the moment model",
-        "4.17",
-    ),
-    (
-        "x_cg_mac",
-        "-",
-        "CG position xcg/lµ aft of the MAC leading edge",
-        "",
-    ),
-    (
-        "x_np_mac",
-        "-",
-        "neutral point, stick fixed, xnp/lµ",
-        "3.17",
-    ),
-    (
-        "x_np_free_mac",
-        "-",
-        "neutral point, stick free, xnp,free/lµ",
-        "3.34",
-    ),
-    (
-        "x_mp_mac",
-        "-",
-        "manoeuvre point, stick fixed, xmp/lµ",
-        "3.42",
-    ),
-    ("x_mp_free_mac", "-", "manoeuvre point, stick free", "3.43"),
-    ("x_np_m", "m", "neutral point aft of the datum", "3.17"),
-    (
-        "static_margin",
-        "-",
-        "static margin σ = (xnp − xcg)/lµ = −∂Cm/∂CL",
-        "3.18",
-    ),
-    (
-        "static_margin_free",
-        "-",
-        "stick-free static margin (xnp,free − xcg)/lµ",
-        "3.34",
-    ),
-    (
-        "delta_free",
-        "-",
-        "free-elevator factor δfree = 1 − (∂αH/∂η)Ch,α/Ch,η",
-        "3.34",
-    ),
-    (
-        "cl_alpha_free",
-        "1/rad",
-        "lift slope with free elevator (CLα)free",
-        "3.34",
-    ),
-    (
-        "alpha_trim_deg",
-        "deg",
-        "trim angle of attack from the zero-lift line",
-        "3.27",
-    ),
-    (
-        "eta_trim_deg",
-        "deg",
-        "trim elevator angle (+ trailing edge down)",
-        "3.28",
-    ),
-    (
-        "eta_trim_tail_aft_deg",
-        "deg",
-        "trim elevator, tail-aft approximation",
-        "3.29",
-    ),
-    (
-        "stabilizer_trim_deg",
-        "deg",
-        "stabilizer setting εH for trim with η = 0",
-        "3.30",
-    ),
-    (
-        "elevator_per_g_deg",
-        "deg",
-        "elevator per load factor in a pull-up Δη/Δn",
-        "3.40",
-    ),
-    (
-        "stick_force",
-        "N",
-        "stick force in trimmed level flight FH",
-        "3.49",
-    ),
-    (
-        "stick_force_gradient",
-        "N s/m",
-        "stick-force gradient dFH/dV",
-        "3.51",
-    ),
-    (
-        "trim_speed",
-        "m/s",
-        "trim speed V0 (FH = 0); null when none exists",
-        "3.50",
-    ),
-    (
-        "stick_force_per_g",
-        "N",
-        "pull-up stick force per load factor ΔFH/Δn",
-        "3.58",
-    ),
-    (
-        "trim_tab_deg",
-        "deg",
-        "trim-tab angle for FH = 0; null without ch_tab",
-        "3.59",
-    ),
-    (
-        "sh_over_s_stability_limit",
-        "-",
-        "SH/S of the stability limit at this CG with σmin",
-        "3.24",
-    ),
-    (
-        "sh_over_s_control_limit",
-        "-",
-        "SH/S of the controllability limit at this CG (flaps, (CLH)min)",
-        "3.25",
-    ),
-    (
-        "sh_over_s_min",
-        "-",
-        "minimal SH/S for the required CG range",
-        "Fig. 3.7",
-    ),
-    (
-        "cg_forward_limit_mac",
-        "-",
-        "most forward CG of this tail (controllability)",
-        "3.25",
-    ),
-    (
-        "cg_aft_limit_mac",
-        "-",
-        "most aft CG of this tail (stability with σmin)",
-        "3.24",
-    ),
-    ("cy_beta", "1/rad", "side force due to sideslip CYβ", "3.66"),
-    (
-        "croll_beta",
-        "1/rad",
-        "rolling moment due to sideslip Clβ (half span)",
-        "3.99",
-    ),
-    (
-        "cn_beta",
-        "1/rad",
-        "yawing moment due to sideslip Cnβ (half span)",
-        "3.76",
-    ),
-    (
-        "cy_p",
-        "-",
-        "side force due to roll rate CYp per p·s/V",
-        "3.89",
-    ),
-    ("croll_p", "-", "roll damping Clp per p·s/V", "3.92"),
-    ("cn_p", "-", "yawing moment due to roll rate Cnp", "3.105"),
-    ("cy_r", "-", "side force due to yaw rate CYr", "3.68"),
-    (
-        "croll_r",
-        "-",
-        "rolling moment due to yaw rate Clr",
-        "3.101",
-    ),
-    ("cn_r", "-", "yaw damping Cnr", "3.78"),
-    ("cy_xi", "1/rad", "side force due to aileron CYξ", "3.91"),
-    ("croll_xi", "1/rad", "aileron roll power Clξ", "3.93"),
-    (
-        "cn_xi",
-        "1/rad",
-        "yawing moment due to aileron Cnξ",
-        "3.107",
-    ),
-    ("cy_zeta", "1/rad", "side force due to rudder CYζ", "3.67"),
-    (
-        "croll_zeta",
-        "1/rad",
-        "rolling moment due to rudder Clζ",
-        "3.2.5",
-    ),
-    ("cn_zeta", "1/rad", "rudder power Cnζ", "3.77"),
-    (
-        "spiral_criterion",
-        "1/rad",
-        "Clβ Cnr − Cnβ Clr; > 0 spiral stable",
-        "4.58",
-    ),
-    (
-        "rudder_per_sideslip",
-        "-",
-        "rudder per sideslip ζ/β of the yaw-only equilibrium",
-        "3.81",
-    ),
-    (
-        "sideslip_zeta_per_beta",
-        "-",
-        "steady sideslip: rudder per sideslip ζ/β",
-        "3.110",
-    ),
-    (
-        "sideslip_xi_per_beta",
-        "-",
-        "steady sideslip: aileron per sideslip ξ/β",
-        "3.110",
-    ),
-    (
-        "sideslip_phi_per_beta",
-        "-",
-        "steady sideslip: bank per sideslip Φ/β",
-        "3.115",
-    ),
-    (
-        "engine_out_beta_deg",
-        "deg",
-        "starboard engine out, wings level: sideslip",
-        "3.117",
-    ),
-    (
-        "engine_out_zeta_deg",
-        "deg",
-        "starboard engine out, wings level: rudder",
-        "3.118",
-    ),
-    (
-        "engine_out_xi_deg",
-        "deg",
-        "starboard engine out, wings level: aileron",
-        "3.119",
-    ),
-    (
-        "engine_out_bank_phi_deg",
-        "deg",
-        "starboard engine out, zero sideslip: bank",
-        "3.121",
-    ),
-    (
-        "engine_out_bank_zeta_deg",
-        "deg",
-        "starboard engine out, zero sideslip: rudder",
-        "3.121",
-    ),
-    (
-        "engine_out_bank_xi_deg",
-        "deg",
-        "starboard engine out, zero sideslip: aileron",
-        "3.121",
-    ),
-    (
-        "roll_rate_per_aileron",
-        "1/s",
-        "steady roll rate per aileron angle p/ξ (with reversal)",
-        "3.94, 3.97",
-    ),
-    (
-        "roll_rate_max_deg_s",
-        "deg/s",
-        "steady roll rate at full aileron (magnitude sign as p/ξ)",
-        "3.94",
-    ),
-    (
-        "aileron_reversal_speed",
-        "m/s",
-        "aileron-reversal speed (TAS); null for a rigid wing",
-        "3.97",
-    ),
-    (
-        "foot_force_per_sideslip",
-        "N/rad",
-        "pedal force per sideslip dFF/dβ",
-        "3.86",
-    ),
-    (
-        "aileron_force_per_deflection",
-        "N/rad",
-        "aileron stick force per aileron angle",
-        "3.98",
-    ),
-    (
-        "turn_load_factor",
-        "-",
-        "load factor n of the steady turn",
-        "3.128",
-    ),
-    (
-        "turn_bank_deg",
-        "deg",
-        "bank angle of the steady turn, arccos(1/n)",
-        "3.128",
-    ),
-    (
-        "turn_eta_deg",
-        "deg",
-        "elevator in the steady turn (trim + Δη)",
-        "3.136",
-    ),
-    (
-        "turn_xi_deg",
-        "deg",
-        "aileron in the steady turn, β = 0",
-        "3.141",
-    ),
-    (
-        "turn_zeta_deg",
-        "deg",
-        "rudder in the steady turn, β = 0",
-        "3.141",
-    ),
-];
+impl Output {
+    /// In the default column set.
+    pub fn in_default_set(&self) -> bool {
+        self.marks.default
+    }
+}
+
+/// Gathers a number column of a tile of at most 64 records: pushes one value per record
+/// (0 where there is none) and returns the validity, bit i for record i.
+pub type Gather<R> = Box<dyn Fn(&[R], &mut Vec<f64>) -> u64 + Send + Sync>;
+
+/// How an output is read from a root record `R`.
+pub enum Read<R> {
+    /// A number: `gather` for a tile, `one` for a single record (the same path).
+    Number {
+        gather: Gather<R>,
+        one: Box<dyn Fn(&R) -> Option<f64> + Send + Sync>,
+    },
+    Level(Box<dyn Fn(&R) -> Option<u8> + Send + Sync>),
+    Bool(Box<dyn Fn(&R) -> bool + Send + Sync>),
+    /// One of the program's own words (a name, a method).
+    Word(Box<dyn Fn(&R) -> &'static str + Send + Sync>),
+    /// A list of texts: a JSON array, one `; `-joined text in a column. The closure hands
+    /// each item to the visitor.
+    List(Box<dyn Fn(&R, &mut dyn FnMut(&str)) + Send + Sync>),
+    /// A handling-quality level's reason; `None` for a mode left unrated, whose text is
+    /// [`crate::dynamic_analysis::NOT_RATED`].
+    Reason(Box<dyn for<'a> Fn(&'a R) -> Option<&'a Reason> + Send + Sync>),
+    /// A matrix: row-major elements for JSON, and one gather per element for the columns.
+    Matrix {
+        rows: usize,
+        cols: usize,
+        elements: Box<dyn Fn(&R) -> Vec<f64> + Send + Sync>,
+        gathers: Vec<Gather<R>>,
+    },
+}
+
+/// An output and its reader.
+pub struct Column<R> {
+    pub output: Output,
+    pub read: Read<R>,
+}
+
+/// A record of outputs: every output it holds, in record order, each with its reader from a
+/// root record `R` that reaches this one through `path`.
+pub trait Record: Sized + 'static {
+    fn columns<R: 'static>(
+        path: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+        out: &mut Vec<Column<R>>,
+    );
+
+    /// The outputs of this record on its own.
+    fn outputs() -> Vec<Output> {
+        let mut cols = Vec::new();
+        Self::columns(|r: &Self| r, &mut cols);
+        cols.into_iter().map(|c| c.output).collect()
+    }
+}
+
+/// The reader of a number reached from the root by `get` (copied into both closures, so the
+/// tile gather and the single read share one path).
+pub fn number<R: 'static>(
+    get: impl Fn(&R) -> Option<f64> + Copy + Send + Sync + 'static,
+) -> Read<R> {
+    Read::Number {
+        gather: gather(get),
+        one: Box::new(get),
+    }
+}
+
+/// The tile gather of a number reached by `get`.
+pub fn gather<R: 'static>(
+    get: impl Fn(&R) -> Option<f64> + Copy + Send + Sync + 'static,
+) -> Gather<R> {
+    Box::new(move |rows: &[R], out: &mut Vec<f64>| {
+        debug_assert!(rows.len() <= 64);
+        let mut valid = 0u64;
+        out.extend(rows.iter().enumerate().map(|(i, r)| {
+            let v = get(r);
+            valid |= u64::from(v.is_some()) << i;
+            v.unwrap_or(0.0)
+        }));
+        valid
+    })
+}
+
+/// `f` as a path from a root record to a part of it: a closure returning a reference into its
+/// argument needs this signature spelled out to compile.
+pub fn path<R, T: ?Sized, F: for<'a> Fn(&'a R) -> &'a T>(f: F) -> F {
+    f
+}
+
+/// The reader of a 4 × C matrix reached by `get`: row-major elements, one gather each.
+pub fn matrix<R: 'static, const C: usize>(
+    get: impl for<'a> Fn(&'a R) -> &'a [[f64; C]; 4] + Copy + Send + Sync + 'static,
+) -> Read<R> {
+    let gathers = (0..4)
+        .flat_map(|i| (0..C).map(move |j| gather(move |r: &R| Some(get(r)[i][j]))))
+        .collect();
+    Read::Matrix {
+        rows: 4,
+        cols: C,
+        elements: Box::new(move |r: &R| get(r).as_flattened().to_vec()),
+        gathers,
+    }
+}
+
+/// The reader of a level's reason reached by `get`.
+pub fn reason<R: 'static>(
+    get: impl for<'a> Fn(&'a R) -> Option<&'a Reason> + Send + Sync + 'static,
+) -> Read<R> {
+    Read::Reason(Box::new(get))
+}
+
+/// The field types `record!` declares, each with its kind and reader.
+pub trait Field: 'static {
+    const KIND: OutputKind;
+    fn read<R: 'static>(
+        get: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+    ) -> Read<R>;
+}
+
+impl Field for f64 {
+    const KIND: OutputKind = OutputKind::Number;
+    fn read<R: 'static>(
+        get: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+    ) -> Read<R> {
+        number(move |r: &R| Some(*get(r)))
+    }
+}
+
+impl Field for Option<f64> {
+    const KIND: OutputKind = OutputKind::Number;
+    fn read<R: 'static>(
+        get: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+    ) -> Read<R> {
+        number(move |r: &R| *get(r))
+    }
+}
+
+impl Field for Vec<&'static str> {
+    const KIND: OutputKind = OutputKind::Text;
+    fn read<R: 'static>(
+        get: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+    ) -> Read<R> {
+        Read::List(Box::new(move |r: &R, f: &mut dyn FnMut(&str)| {
+            get(r).iter().for_each(|s| f(s))
+        }))
+    }
+}
+
+impl Field for Vec<String> {
+    const KIND: OutputKind = OutputKind::Text;
+    fn read<R: 'static>(
+        get: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+    ) -> Read<R> {
+        Read::List(Box::new(move |r: &R, f: &mut dyn FnMut(&str)| {
+            get(r).iter().for_each(|s| f(s))
+        }))
+    }
+}
+
+/// The marks written after an output's equation in `record!`.
+macro_rules! output_mark {
+    (default) => {
+        $crate::outputs::Marks::DEFAULT
+    };
+    (always) => {
+        $crate::outputs::Marks::ALWAYS
+    };
+}
+
+/// One entry of `record!`: a flattened record, or an output field.
+macro_rules! record_entry {
+    ($out:ident, $path:ident, $field:ident, $ty:ty, (flatten)) => {
+        <$ty as $crate::outputs::Record>::columns(move |r| &$path(r).$field, $out)
+    };
+    ($out:ident, $path:ident, $field:ident, $ty:ty,
+     ($group:ident, $unit:literal, $desc:literal, $eq:literal $(, $mark:ident)*)) => {
+        $out.push($crate::outputs::Column {
+            output: $crate::outputs::Output {
+                key: stringify!($field).to_string(),
+                kind: <$ty as $crate::outputs::Field>::KIND,
+                unit: $unit,
+                description: $desc.to_string(),
+                equation: $eq,
+                group: $crate::outputs::Group::$group,
+                marks: $crate::outputs::Marks::NONE $( .and($crate::outputs::output_mark!($mark)) )*,
+            },
+            read: <$ty as $crate::outputs::Field>::read(move |r| &$path(r).$field),
+        })
+    };
+}
+
+/// Declares a result record: each line `field: Type => (Group, "unit", "meaning",
+/// "equation"[, default][, always]);` is a struct field and its output, and
+/// `field: Type => (flatten);` embeds a record whose outputs follow in place. Attributes
+/// before the struct (derives, docs) are kept.
+macro_rules! record {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident {
+            $(
+                $(#[$fmeta:meta])*
+                $field:ident : $ty:ty => $spec:tt;
+            )*
+        }
+    ) => {
+        $(#[$meta])*
+        pub struct $name {
+            $( $(#[$fmeta])* pub $field: $ty, )*
+        }
+
+        impl $crate::outputs::Record for $name {
+            fn columns<R: 'static>(
+                path: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
+                out: &mut Vec<$crate::outputs::Column<R>>,
+            ) {
+                $( $crate::outputs::record_entry!(out, path, $field, $ty, $spec); )*
+            }
+        }
+    };
+}
+
+pub(crate) use {output_mark, record, record_entry};
+
+/// Every output column of [`crate::analysis::Analysis`] with its reader, in record order;
+/// made once.
+pub fn analysis_columns() -> &'static [Column<crate::analysis::Analysis>] {
+    static COLUMNS: LazyLock<Vec<Column<crate::analysis::Analysis>>> = LazyLock::new(|| {
+        let mut cols = Vec::new();
+        crate::analysis::Analysis::columns(|a: &crate::analysis::Analysis| a, &mut cols);
+        cols
+    });
+    &COLUMNS
+}
 
 /// Every output with its unit and meaning, in record order.
 pub fn outputs() -> Vec<Output> {
-    let mut out: Vec<Output> = BASE
+    analysis_columns()
         .iter()
-        .map(|(k, u, d, e)| Output {
-            key: (*k).into(),
-            unit: u,
-            description: (*d).into(),
-            equation: e,
-        })
-        .collect();
-    let pos = out
-        .iter()
-        .position(|o| o.key == "spiral_criterion")
-        .unwrap_or(out.len());
-    let mut parts = Vec::new();
-    for (deriv, f, w, v) in crate::analysis::ComponentColumns::KEYS {
-        let base = BASE
-            .iter()
-            .find(|b| b.0 == *deriv)
-            .copied()
-            .unwrap_or(("", "-", "", ""));
-        for (key, part) in [(f, "fuselage"), (w, "wing"), (v, "fin")] {
-            parts.push(Output {
-                key: (*key).into(),
-                unit: base.1,
-                description: format!("{} part of {}", part, base.2),
-                equation: base.3,
-            });
+        .map(|c| c.output.clone())
+        .collect()
+}
+
+/// The `--json` form of a record: every output under its key, in record order.
+pub fn serialize_record<R, S: Serializer>(
+    record: &R,
+    columns: &[Column<R>],
+    ser: S,
+) -> Result<S::Ok, S::Error> {
+    let mut m = ser.serialize_map(Some(columns.len()))?;
+    for c in columns {
+        let key = c.output.key.as_str();
+        match &c.read {
+            Read::Number { one, .. } => m.serialize_entry(key, &one(record))?,
+            Read::Level(f) => m.serialize_entry(key, &f(record))?,
+            Read::Bool(f) => m.serialize_entry(key, &f(record))?,
+            Read::Word(f) => m.serialize_entry(key, f(record))?,
+            Read::List(f) => {
+                m.serialize_entry(key, &ListOf(|v: &mut dyn FnMut(&str)| f(record, v)))?
+            }
+            Read::Reason(f) => match f(record) {
+                Some(r) => m.serialize_entry(key, &TextOf(r))?,
+                None => m.serialize_entry(key, crate::dynamic_analysis::NOT_RATED)?,
+            },
+            Read::Matrix { cols, elements, .. } => {
+                let e = elements(record);
+                let rows: Vec<&[f64]> = e.chunks(*cols).collect();
+                m.serialize_entry(key, &rows)?
+            }
         }
     }
-    out.splice(pos..pos, parts);
-    for (key, unit, desc, eq) in crate::dynamic_analysis::SCALAR_FIELDS {
-        out.push(Output {
-            key: (*key).into(),
-            unit,
-            description: (*desc).into(),
-            equation: eq,
-        });
-    }
-    for (prefix, name, eq) in crate::dynamic_analysis::MODES {
-        for (suffix, unit, desc) in crate::dynamic_analysis::MODE_FIELDS {
-            let equation = if suffix.ends_with("approx") {
-                *eq
-            } else if suffix.starts_with("level") {
-                "8785C"
-            } else {
-                "4.21"
-            };
-            out.push(Output {
-                key: format!("{prefix}_{suffix}"),
-                unit,
-                description: format!("{name}: {desc}"),
-                equation,
-            });
+    m.end()
+}
+
+/// A list handed out item by item, serialized as an array.
+struct ListOf<F>(F);
+
+impl<F: Fn(&mut dyn FnMut(&str))> Serialize for ListOf<F> {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let mut items = Vec::new();
+        (self.0)(&mut |s: &str| items.push(s.to_string()));
+        let mut seq = ser.serialize_seq(Some(items.len()))?;
+        for s in &items {
+            seq.serialize_element(s)?;
         }
+        seq.end()
     }
-    out.push(Output {
-        key: "given_derivatives".into(),
-        unit: "",
-        description: "derivatives taken from the file".into(),
-        equation: "",
-    });
-    out.push(Output {
-        key: "warnings".into(),
-        unit: "",
-        description: "results outside the usual range, in words".into(),
-        equation: "",
-    });
-    out
+}
+
+/// A value serialized as its `Display` text.
+struct TextOf<'a, T>(&'a T);
+
+impl<T: std::fmt::Display> Serialize for TextOf<'_, T> {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        ser.collect_str(self.0)
+    }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
+    fn a300_analysis() -> crate::analysis::Analysis {
+        let ac = crate::aircraft::a300_with(&[]);
+        let cond = crate::analysis::Condition {
+            speed: 150.0,
+            altitude: 3000.0,
+        };
+        crate::analysis::analyze(&ac, cond).unwrap()
+    }
+
     #[test]
-    fn table_covers_every_json_key_in_order() {
-        let ac = crate::aircraft::load_aircraft(
-            include_str!("../../../studies/aircraft/a300.toml"),
-            "a300.toml",
-            &[],
-        )
-        .unwrap();
-        let a = crate::analysis::analyze(
-            &ac,
-            crate::analysis::Condition {
-                speed: 150.0,
-                altitude: 3000.0,
-            },
-        )
-        .unwrap();
-        let json = serde_json::to_value(&a).unwrap();
-        let keys: Vec<String> = json.as_object().unwrap().keys().cloned().collect();
-        let table: Vec<String> = super::outputs().into_iter().map(|o| o.key).collect();
-        let mut sorted_table = table.clone();
-        sorted_table.sort();
-        let mut unique = sorted_table.clone();
-        unique.dedup();
-        assert_eq!(unique.len(), sorted_table.len(), "duplicate output keys");
-        let mut sorted_keys = keys.clone();
-        sorted_keys.sort();
-        assert_eq!(sorted_keys, sorted_table);
-        // No two names differ by case alone (SQL engines fold case).
-        let mut lower: Vec<String> = table.iter().map(|k| k.to_lowercase()).collect();
+    fn keys_are_unique_even_without_case() {
+        let keys: Vec<String> = outputs().into_iter().map(|o| o.key).collect();
+        let mut lower: Vec<String> = keys.iter().map(|k| k.to_lowercase()).collect();
         lower.sort();
         lower.dedup();
-        assert_eq!(lower.len(), table.len());
+        // SQL engines fold case, so no two names may differ by case alone.
+        assert_eq!(lower.len(), keys.len(), "duplicate output keys");
+    }
+
+    #[test]
+    fn json_has_every_output_and_nothing_else() {
+        let json = serde_json::to_value(a300_analysis()).unwrap();
+        let json_keys: Vec<&String> = json.as_object().unwrap().keys().collect();
+        let table: Vec<String> = outputs().into_iter().map(|o| o.key).collect();
+        let table: Vec<&String> = table.iter().collect();
+        let mut a = json_keys.clone();
+        let mut b = table.clone();
+        a.sort();
+        b.sort();
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn kinds_follow_the_declared_types() {
+        let kinds: std::collections::HashMap<String, OutputKind> =
+            outputs().into_iter().map(|o| (o.key, o.kind)).collect();
+        assert_eq!(kinds["trim_speed"], OutputKind::Number);
+        assert_eq!(kinds["warnings"], OutputKind::Text);
+        assert_eq!(kinds["a_long"], OutputKind::Matrix(4, 4));
+        assert_eq!(kinds["b_lat"], OutputKind::Matrix(4, 2));
+        assert_eq!(kinds["sp_level"], OutputKind::Level);
+        assert_eq!(kinds["dr_ambiguous"], OutputKind::Bool);
+        assert_eq!(kinds["spiral_level_reason"], OutputKind::Text);
+        assert_eq!(kinds["cn_beta_fin"], OutputKind::Number);
+    }
+
+    #[test]
+    fn a_tile_gather_reads_what_a_single_read_reads() {
+        let mut second = a300_analysis();
+        second.trim_speed = None;
+        second.speed += 1.0;
+        let tile = [a300_analysis(), second];
+        for c in analysis_columns() {
+            if let Read::Number { gather, one } = &c.read {
+                let mut values = Vec::new();
+                let valid = gather(&tile, &mut values);
+                for (i, r) in tile.iter().enumerate() {
+                    let v = one(r);
+                    assert_eq!(valid >> i & 1 == 1, v.is_some(), "{}", c.output.key);
+                    assert_eq!(
+                        values[i].to_bits(),
+                        v.unwrap_or(0.0).to_bits(),
+                        "{}",
+                        c.output.key
+                    );
+                }
+            }
+            if let Read::Matrix {
+                gathers,
+                elements,
+                rows,
+                cols,
+            } = &c.read
+            {
+                assert_eq!(gathers.len(), rows * cols);
+                let e = elements(&tile[0]);
+                for (k, g) in gathers.iter().enumerate() {
+                    let mut values = Vec::new();
+                    assert_eq!(g(&tile[..1], &mut values), 1);
+                    assert_eq!(values[0].to_bits(), e[k].to_bits(), "{} {k}", c.output.key);
+                }
+            }
+        }
+        let speed = analysis_columns()
+            .iter()
+            .find(|c| c.output.key == "speed")
+            .unwrap();
+        let Read::Number { gather, .. } = &speed.read else {
+            panic!("speed is a number")
+        };
+        let mut v = Vec::new();
+        gather(&tile, &mut v);
+        assert_eq!(v[1], v[0] + 1.0, "the gather reads each record of the tile");
+    }
+
+    #[test]
+    fn the_default_set_and_the_condition_marks() {
+        let o = outputs();
+        let default: Vec<&str> = o
+            .iter()
+            .filter(|o| o.marks.default)
+            .map(|o| o.key.as_str())
+            .collect();
+        for k in [
+            "speed",
+            "x_np_mac",
+            "cn_beta",
+            "sp_level",
+            "spiral_time_to_double",
+            "cap",
+            "level_overall",
+        ] {
+            assert!(default.contains(&k), "{k} in the default set");
+        }
+        for k in ["a_long", "cy_beta_fin", "warnings", "sp_eig_re"] {
+            assert!(!default.contains(&k), "{k} not in the default set");
+        }
+        let always: Vec<&str> = o
+            .iter()
+            .filter(|o| o.marks.always)
+            .map(|o| o.key.as_str())
+            .collect();
+        assert_eq!(
+            always,
+            [
+                "speed",
+                "altitude",
+                "density",
+                "mach",
+                "dynamic_pressure",
+                "cl_trim",
+                "alpha_trim_deg"
+            ]
+        );
     }
 }

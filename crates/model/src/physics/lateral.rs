@@ -358,24 +358,27 @@ pub fn cn_xi_induced(aspect_ratio: f64, cl: f64, croll_xi: f64) -> f64 {
     -3.0 / (PI * aspect_ratio) * cl * croll_xi
 }
 
-/// Final (estimated or given) lateral derivatives in the lecture's normalisation.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct LateralDerivatives {
-    pub cy_beta: f64,
-    pub croll_beta: f64,
-    pub cn_beta: f64,
-    pub cy_p: f64,
-    pub croll_p: f64,
-    pub cn_p: f64,
-    pub cy_r: f64,
-    pub croll_r: f64,
-    pub cn_r: f64,
-    pub cy_xi: f64,
-    pub croll_xi: f64,
-    pub cn_xi: f64,
-    pub cy_zeta: f64,
-    pub croll_zeta: f64,
-    pub cn_zeta: f64,
+crate::outputs::record! {
+    /// Final (estimated or given) lateral derivatives in the lecture's normalisation (stability
+    /// axes, half span; rates per p·s/V, r·s/V).
+    #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+    pub struct LateralDerivatives {
+        cy_beta: f64 => (LateralDerivatives, "1/rad", "side force due to sideslip CYβ", "3.66", default);
+        croll_beta: f64 => (LateralDerivatives, "1/rad", "rolling moment due to sideslip Clβ (half span)", "3.99", default);
+        cn_beta: f64 => (LateralDerivatives, "1/rad", "yawing moment due to sideslip Cnβ (half span)", "3.76", default);
+        cy_p: f64 => (LateralDerivatives, "-", "side force due to roll rate CYp per p·s/V", "3.89");
+        croll_p: f64 => (LateralDerivatives, "-", "roll damping Clp per p·s/V", "3.92", default);
+        cn_p: f64 => (LateralDerivatives, "-", "yawing moment due to roll rate Cnp", "3.105");
+        cy_r: f64 => (LateralDerivatives, "-", "side force due to yaw rate CYr", "3.68");
+        croll_r: f64 => (LateralDerivatives, "-", "rolling moment due to yaw rate Clr", "3.101");
+        cn_r: f64 => (LateralDerivatives, "-", "yaw damping Cnr", "3.78", default);
+        cy_xi: f64 => (LateralDerivatives, "1/rad", "side force due to aileron CYξ", "3.91");
+        croll_xi: f64 => (LateralDerivatives, "1/rad", "aileron roll power Clξ", "3.93");
+        cn_xi: f64 => (LateralDerivatives, "1/rad", "yawing moment due to aileron Cnξ", "3.107");
+        cy_zeta: f64 => (LateralDerivatives, "1/rad", "side force due to rudder CYζ", "3.67");
+        croll_zeta: f64 => (LateralDerivatives, "1/rad", "rolling moment due to rudder Clζ", "3.2.5");
+        cn_zeta: f64 => (LateralDerivatives, "1/rad", "rudder power Cnζ", "3.77");
+    }
 }
 
 /// Solves a 2×2 system [[a, b], [c, d]]·x = r; `None` when singular.
