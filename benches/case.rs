@@ -183,7 +183,7 @@ fn precomputed(set: &str) -> Precomputed {
     let mut work = a300();
     let mut idx = vec![0; 2];
     let cases: Vec<(u64, stabsweep::analysis::Analysis)> = (0..8192)
-        .map(|c| (c, evaluate(&study, &mut work, c, &mut idx).unwrap()))
+        .map(|c| (c, evaluate(&study, &mut work, c, &mut idx).unwrap().0))
         .collect();
     let values = (0..8192u64)
         .map(|c| {

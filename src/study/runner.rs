@@ -11,7 +11,7 @@ use super::columns::{Rows, SCHEMA_VERSION, arrow_schema, columns};
 use super::spec::Study;
 use crate::aircraft::Aircraft;
 use crate::aircraft::setter::AxisValue;
-use crate::analysis::{Analysis, Condition, Failure};
+use crate::analysis::{Analysis, Condition, Failure, Verdict};
 use crate::error::{Error, Result};
 use crate::study::part_writer::PartWriter;
 use parquet::basic::{Compression, Encoding, ZstdLevel};
@@ -105,80 +105,18 @@ pub fn study_hash(study_text: &str, aircraft_text: &str) -> String {
 /// The statuses a case can have.
 pub const STATUSES: [&str; 5] = ["ok", "no_trim", "unstable", "out_of_range", "error"];
 
-/// Status of a case from its analysis: `no_trim` (elevator, thrust or lift limit), `unstable`
-/// (a divergent mode), else `ok`; with the reason in words.
-pub fn status_of(ac: &Aircraft, a: &Analysis) -> (&'static str, Option<String>) {
-    let ht = &ac.horizontal_tail;
-    let eta = a.eta_trim_deg.to_radians();
-    if !a.static_margin.is_finite() || !a.eta_trim_deg.is_finite() {
-        return ("error", Some("non-finite static results".into()));
-    }
-    if eta < ht.elevator_min || eta > ht.elevator_max {
-        return (
-            "no_trim",
-            Some(format!(
-                "trim elevator {:.1}° beyond its limits",
-                a.eta_trim_deg
-            )),
-        );
-    }
-    if a.thrust_trim < 0.0 {
-        return (
-            "no_trim",
-            Some(format!(
-                "trim needs negative thrust ({:.0} N)",
-                a.thrust_trim
-            )),
-        );
-    }
-    if a.throttle_trim > 1.0 {
-        return (
-            "no_trim",
-            Some(format!(
-                "trim needs {:.0} % thrust",
-                100.0 * a.throttle_trim
-            )),
-        );
-    }
-    if a.cl_trim > ac.high_lift.cl_max_wf {
-        return (
-            "no_trim",
-            Some(format!(
-                "trim CL {:.2} above (CLWF)max {:.2}",
-                a.cl_trim, ac.high_lift.cl_max_wf
-            )),
-        );
-    }
-    let names = ["short period", "phugoid", "Dutch roll", "roll", "spiral"];
-    for (i, (name, m)) in names.iter().zip(&a.dynamics.modes).enumerate() {
-        if let Some(t2) = m.exact.time_to_double {
-            // A divergence whose mode cannot be named is reported as a divergence of the
-            // longitudinal or lateral motion, not under a guessed name.
-            let reason = if m.exact.ambiguous {
-                let motion = if i < 2 { "longitudinal" } else { "lateral" };
-                format!(
-                    "{motion} motion divergent, time to double {t2:.1} s (mode identity ambiguous)"
-                )
-            } else {
-                format!("{name} divergent, time to double {t2:.1} s")
-            };
-            return ("unstable", Some(reason));
-        }
-    }
-    ("ok", None)
-}
-
-/// Evaluates one case on a working copy of the aircraft (every axis is set on every case).
+/// Evaluates one case on a working copy of the aircraft (every axis is set on every case):
+/// its results and what the analysis decided of it.
 pub fn evaluate(
     study: &Study,
     work: &mut Aircraft,
     case_id: u64,
     idx: &mut [usize],
-) -> std::result::Result<Analysis, Failure> {
+) -> std::result::Result<(Analysis, Verdict), Failure> {
     let mut planform = crate::analysis::Planform::of(work);
     let mut out = Analysis::default();
-    evaluate_with(study, work, &mut planform, case_id, idx, true, &mut out)?;
-    Ok(out)
+    let verdict = evaluate_with(study, work, &mut planform, case_id, idx, true, &mut out)?;
+    Ok((out, verdict))
 }
 
 /// As [`evaluate`]; `warnings = false` skips the warning texts (the runner asks for them only
@@ -193,7 +131,7 @@ pub fn evaluate_with(
     idx: &mut [usize],
     warnings: bool,
     out: &mut Analysis,
-) -> std::result::Result<(), Failure> {
+) -> std::result::Result<Verdict, Failure> {
     study.indices(case_id, idx);
     study.apply_case(work, idx, None).map_err(Failure::Failed)?;
     planform.update(work);
@@ -206,7 +144,7 @@ fn analyze_case(
     planform: &crate::analysis::Planform,
     warnings: bool,
     out: &mut Analysis,
-) -> std::result::Result<(), Failure> {
+) -> std::result::Result<Verdict, Failure> {
     let cond = Condition {
         speed: work.flight.speed,
         altitude: work.flight.altitude,
@@ -292,7 +230,7 @@ impl CaseWorker {
     }
 
     /// Analyses the case set ([`CaseWorker::set_case`]) into `out`.
-    fn analyze(&self, warnings: bool, out: &mut Analysis) -> std::result::Result<(), Failure> {
+    fn analyze(&self, warnings: bool, out: &mut Analysis) -> std::result::Result<Verdict, Failure> {
         analyze_case(&self.work, &self.planform, warnings, out)
     }
 
@@ -310,7 +248,7 @@ impl CaseWorker {
     ) -> &'static str {
         let result = set.and_then(|()| self.analyze(warnings, rows.record()));
         self.axis_values(study, axis_values);
-        push_case(rows, &self.work, case, &result, axis_values)
+        push_case(rows, case, &result, axis_values)
     }
 
     /// The axis values of the current case.
@@ -379,26 +317,22 @@ pub fn batch_rows(columns: usize) -> usize {
     (524_288 / columns.max(1)).clamp(2_048, 8_192)
 }
 
-/// Appends one evaluated case to `rows` with its status (and reason), its results those
-/// written into `rows`' next record when `result` is `Ok`; returns the status.
+/// Appends one evaluated case to `rows` with the status (and reason) its analysis decided, its
+/// results those written into `rows`' next record when `result` is `Ok`; returns the status.
 fn push_case(
     rows: &mut Rows,
-    work: &Aircraft,
     case: u64,
-    result: &std::result::Result<(), Failure>,
+    result: &std::result::Result<Verdict, Failure>,
     axis_values: &[&AxisValue],
 ) -> &'static str {
     match result {
-        Ok(()) => {
-            let (status, reason) = status_of(work, rows.record());
-            rows.push_record(case, status, reason.as_deref(), axis_values, true);
+        Ok(verdict) => {
+            let status = verdict.status.as_str();
+            rows.push_record(case, status, verdict.reason.as_deref(), axis_values, true);
             status
         }
         Err(failure) => {
-            let status = match failure {
-                Failure::OutOfRange { .. } => "out_of_range",
-                Failure::Failed(_) => "error",
-            };
+            let status = Verdict::of_failure(failure).status.as_str();
             rows.push_record(case, status, Some(&failure.to_string()), axis_values, false);
             status
         }
@@ -1164,7 +1098,7 @@ values = [150.0, 280.0, 200.0, 120.0, 300.0, 230.0, 180.0, 100.0, 160.0, 210.0,
             let mut idx = vec![0; study.axes.len()];
             let result = evaluate(&study, &mut base.clone(), case, &mut idx);
             let (status_fresh, reason) = match &result {
-                Ok(r) => status_of(&w.work, r),
+                Ok((_, v)) => (v.status.as_str(), v.reason.clone()),
                 Err(f) => ("out_of_range", Some(f.to_string())),
             };
             assert_eq!(status, status_fresh, "case {case}");
@@ -1174,7 +1108,7 @@ values = [150.0, 280.0, 200.0, 120.0, 300.0, 230.0, 180.0, 100.0, 160.0, 210.0,
                 status,
                 reason.as_deref(),
                 &axis_values,
-                result.as_ref().ok(),
+                result.as_ref().ok().map(|(a, _)| a),
             );
             if in_place.len() == 100 {
                 a.push(in_place.finish().unwrap());
@@ -1256,7 +1190,9 @@ values = [120.0, 180.0, 220.0]
             let fresh = std::thread::scope(|s| {
                 s.spawn(|| {
                     let mut idx = vec![0; study.axes.len()];
-                    evaluate(&study, &mut base.clone(), case, &mut idx).unwrap()
+                    evaluate(&study, &mut base.clone(), case, &mut idx)
+                        .unwrap()
+                        .0
                 })
                 .join()
                 .unwrap()

@@ -10,15 +10,17 @@
 
 use crate::aircraft::{Aircraft, Fuselage, FuselageShape, MachEffects};
 use crate::outputs::record;
+
+mod checks;
 use crate::physics::atmosphere::{self, G0};
 use crate::physics::dynamics::rotate_lateral_derivatives;
 use crate::physics::lateral::{self, LateralDerivatives, LateralGeometry};
 use crate::physics::longitudinal::{self, Longitudinal, StickForce, TrimDerivatives};
 use crate::physics::swept_wing::{self, Surface, Sweep};
 use crate::physics::tail_sizing::Scissor;
+pub use checks::{Status, Verdict};
 use serde::Serialize;
 use std::f64::consts::PI;
-use std::fmt::Write;
 
 /// Flight condition of an analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -556,38 +558,6 @@ pub fn thrust_max(ac: &Aircraft, rho: f64, v: f64) -> f64 {
         * crate::memo::powf(v / p.reference_speed, p.n_v)
 }
 
-/// Warnings in words, formatted only when asked for (study runs usually do not need them).
-struct Warnings {
-    on: bool,
-    /// The strings of the previous case's warnings (reused), then this case's first `used`.
-    list: Vec<String>,
-    used: usize,
-}
-
-impl Warnings {
-    /// Writes one warning, into a string kept from an earlier case where there is one (a
-    /// table with every column formats a few warnings a case: a fresh string for each was a
-    /// few per cent of such a run).
-    fn add(&mut self, text: impl FnOnce(&mut String) -> std::fmt::Result) {
-        if self.on {
-            if self.used == self.list.len() {
-                self.list.push(String::new());
-            }
-            let line = &mut self.list[self.used];
-            line.clear();
-            // Writing into a `String` cannot fail.
-            let _ = text(line);
-            self.used += 1;
-        }
-    }
-
-    /// The warnings written, in order.
-    fn into_list(mut self) -> Vec<String> {
-        self.list.truncate(self.used);
-        self.list
-    }
-}
-
 /// Why a condition has no analysis.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Failure {
@@ -856,14 +826,16 @@ pub fn analyze_on(
 /// As [`analyze_on`], written into `out`, which the caller keeps from case to case (the study
 /// runner, one per worker): every field is set, so nothing of the previous case remains. Built
 /// and returned by value, the 3.5 KB record and its dynamics were copied on the way (5 % of a
-/// run in `memmove`). On `Err`, `out` is partly written and means nothing.
+/// run in `memmove`). Returns the case's [`Verdict`] (status and reason) from the checks pass
+/// that also writes the warnings ([`checks`]). On `Err`, `out` is partly written and means
+/// nothing.
 pub fn analyze_into(
     ac: &Aircraft,
     pf: &Planform,
     cond: Condition,
     with_warnings: bool,
     out: &mut Analysis,
-) -> Result<(), Failure> {
+) -> Result<Verdict, Failure> {
     let t = trimmed(ac, pf, cond, true)?;
     let Trimmed {
         atm,
@@ -886,12 +858,6 @@ pub fn analyze_into(
     let weight = ac.mass.mass * G0;
     let x_cg = ac.cg.x_over_mac;
     let given = &ac.derivatives;
-    // The previous case's strings are written over: no allocation once they have grown.
-    let mut warnings = Warnings {
-        on: with_warnings,
-        list: std::mem::take(&mut out.warnings),
-        used: 0,
-    };
 
     // ---- Longitudinal (the estimates, given values and trim are in `trimmed`).
     let gamma0 = ac.flight.climb_angle;
@@ -978,147 +944,6 @@ pub fn analyze_into(
 
     let deg = |x: f64| x.to_degrees();
 
-    // ---- Warnings: results outside the usual range. Their texts are put together by
-    // `handling::cat!` and their numbers written by `handling::Fixed`, as `write!` with
-    // `{:.N}` writes them, without `core::fmt` (3 % of a run with every column).
-    use crate::handling::{Fixed, cat};
-    let (f0, f1, f2, f3, f4) = (Fixed::<0>, Fixed::<1>, Fixed::<2>, Fixed::<3>, Fixed::<4>);
-    if mach > polar.drag_divergence_mach(cl) {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "Mach ",
-                f3(mach),
-                " beyond drag divergence (MDD ",
-                f3(polar.drag_divergence_mach(cl)),
-                "): wave drag ",
-                f4(polar.wave_drag(cl, mach))
-            )
-        });
-    }
-    if static_margin < 0.0 {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "negative static margin ",
-                f3(static_margin),
-                ": statically unstable (CG behind the neutral point)"
-            )
-        });
-    } else if static_margin < ac.requirements.min_static_margin {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "static margin ",
-                f3(static_margin),
-                " below the required minimum ",
-                f3(ac.requirements.min_static_margin)
-            )
-        });
-    }
-    if static_margin_free < 0.0 {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "negative stick-free static margin ",
-                f3(static_margin_free)
-            )
-        });
-    }
-    if x_mp < x_cg {
-        warnings.add(|w| w.write_str("CG behind the manoeuvre point: manoeuvre unstable"));
-    }
-    if trim.eta < ht.elevator_min || trim.eta > ht.elevator_max {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "trim elevator ",
-                f1(deg(trim.eta)),
-                "° outside the limits ",
-                f0(deg(ht.elevator_min)),
-                "°…",
-                f0(deg(ht.elevator_max)),
-                "°: no trim with the elevator"
-            )
-        });
-    }
-    if cl > ac.high_lift.cl_max_wf {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "trim CL ",
-                f2(cl),
-                " exceeds (CLWF)max with flaps ",
-                f2(ac.high_lift.cl_max_wf),
-                ": below stall speed"
-            )
-        });
-    }
-    if sf.trim_speed(rho).is_none() {
-        warnings.add(|w| {
-            w.write_str("no trim speed: stick-free margin and Cm0 have opposite signs (Eq. 3.50)")
-        });
-    }
-    if cg_fwd > cg_aft {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "tail too small for any CG range: forward limit ",
-                f3(cg_fwd),
-                " behind aft limit ",
-                f3(cg_aft)
-            )
-        });
-    } else if x_cg < cg_fwd || x_cg > cg_aft {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "CG ",
-                f3(x_cg),
-                " outside the admissible range ",
-                f3(cg_fwd),
-                "…",
-                f3(cg_aft),
-                " of this tail"
-            )
-        });
-    }
-    if ld.cn_beta <= 0.0 {
-        warnings.add(|w| cat!(w, "Cnβ = ", f4(ld.cn_beta), " ≤ 0: directionally unstable"));
-    }
-    if ld.croll_beta >= 0.0 {
-        warnings.add(|w| cat!(w, "Clβ = ", f4(ld.croll_beta), " ≥ 0: no dihedral effect"));
-    }
-    if spiral < 0.0 {
-        warnings.add(|w| w.write_str("spiral unstable: Clβ Cnr − Cnβ Clr < 0 (Eq. 4.58)"));
-    }
-    if let Some(vc) = v_rev {
-        if v >= vc {
-            warnings.add(|w| {
-                cat!(
-                    w,
-                    "speed above the aileron-reversal speed ",
-                    f1(vc),
-                    " m/s: ailerons reversed"
-                )
-            });
-        }
-    }
-    if let Some([_, zeta, _]) = engine_out.and_then(|e| e.wings_level) {
-        if zeta.abs() > vt.rudder_limit {
-            warnings.add(|w| {
-                cat!(
-                    w,
-                    "engine out: rudder ",
-                    f1(deg(zeta)),
-                    "° beyond its limit ",
-                    f0(deg(vt.rudder_limit)),
-                    "° at this speed"
-                )
-            });
-        }
-    }
-
     // ---- Chapter 4: trim thrust (Eq. 2.36), linear models, modes, levels.
     // αTr with its sine and cosine, once: the thrust line (αTr + σ), the inertia axes (αTr + ι)
     // and the pitch attitude (γ0 + αTr) follow by the addition theorems.
@@ -1130,26 +955,6 @@ pub fn analyze_into(
     } else {
         f64::INFINITY
     };
-    if thrust_trim < 0.0 {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "trim needs negative thrust (",
-                f0(thrust_trim),
-                " N): no steady descent at this climb angle without drag devices"
-            )
-        });
-    }
-    if throttle_trim > 1.0 {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "trim needs ",
-                f0(100.0 * throttle_trim),
-                " % of the available thrust: no steady flight at this speed and climb angle"
-            )
-        });
-    }
     let cm_alpha_dot = given.cm_alpha_dot.unwrap_or_else(|| lon.cm_alpha_dot(x_cg));
     let cl_alpha_dot = given.cl_alpha_dot.unwrap_or_else(|| lon.cl_alpha_dot(x_cg));
     let cd_alpha = given
@@ -1201,37 +1006,6 @@ pub fn analyze_into(
     let dyn_inputs = crate::dynamic_analysis::inputs(ac, &basis);
     crate::dynamic_analysis::dynamics_into(&dyn_inputs, &mut out.dynamics)
         .ok_or_else(|| Failure::Failed("linear model is not finite (check the inputs)".into()))?;
-    let dynamics = &out.dynamics;
-    for (name, mc) in ["short period", "phugoid", "Dutch roll", "roll", "spiral"]
-        .iter()
-        .zip(&dynamics.modes)
-    {
-        if mc.exact.time_to_double.is_some() {
-            warnings.add(|w| {
-                cat!(
-                    w,
-                    *name,
-                    " unstable (time to double ",
-                    f1(mc.exact.time_to_double.unwrap_or(f64::NAN)),
-                    " s)"
-                )
-            });
-        }
-        if mc.exact.ambiguous {
-            warnings.add(|w| cat!(w, *name, ": mode identity ambiguous"));
-        }
-    }
-    if dynamics.level_overall > 1 {
-        warnings.add(|w| {
-            cat!(
-                w,
-                "handling qualities Level ",
-                dynamics.level_overall,
-                " overall (see the levels section)"
-            )
-        });
-    }
-
     out.speed = v;
     out.altitude = cond.altitude;
     out.density = rho;
@@ -1337,8 +1111,11 @@ pub fn analyze_into(
     out.turn_xi_deg = turn.map(|t| deg(t[0]));
     out.turn_zeta_deg = turn.map(|t| deg(t[1]));
     given.present_keys_into(&mut out.given_derivatives);
-    out.warnings = warnings.into_list();
-    Ok(())
+    let decided = checks::Decided {
+        trim_eta: trim.eta,
+        engine_out_zeta: engine_out.and_then(|e| e.wings_level).map(|x| x[1]),
+    };
+    Ok(checks::check(ac, &decided, with_warnings, out))
 }
 
 /// Given lateral derivatives over a base set (estimates in the same axes).
