@@ -8,7 +8,8 @@
 //! the shard(s) and chunk(s) to run again.
 
 use super::columns::SCHEMA_VERSION;
-use super::runner::{ChunkRecord, study_hash};
+use super::folder::ChunkRecord;
+use super::runner::study_hash;
 use super::spec::Study;
 use crate::error::{Error, Result};
 use parquet::file::reader::{FileReader, SerializedFileReader};

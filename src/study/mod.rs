@@ -3,6 +3,7 @@
 pub mod columns;
 pub mod fields;
 pub mod finalize;
+pub mod folder;
 pub mod part_writer;
 pub mod runner;
 pub mod spec;

@@ -8,6 +8,7 @@
 //! thread count and sharding cannot change them.
 
 use super::columns::{Rows, SCHEMA_VERSION, arrow_schema, columns};
+use super::folder::{ChunkRecord, Folder, Manifest, Shards, StudyMarker};
 use super::spec::Study;
 use crate::aircraft::Aircraft;
 use crate::aircraft::setter::AxisValue;
@@ -326,27 +327,11 @@ struct Shared<'a> {
     cols: Vec<crate::study::columns::Column>,
     schema: Arc<arrow_schema::Schema>,
     props: WriterProperties,
-    out: &'a Path,
+    folder: &'a Folder,
     done: AtomicU64,
     stop: AtomicBool,
     /// The `warnings` column is written.
     warnings: bool,
-}
-
-/// One chunk's record, `_chunks/<chunk>.json`: written when its part files are complete, read
-/// by `--resume`, the manifest and `finalize`.
-#[derive(serde::Serialize, serde::Deserialize, Default, Clone)]
-pub(crate) struct ChunkRecord {
-    pub(crate) chunk: u64,
-    pub(crate) rows: u64,
-    pub(crate) by_status: BTreeMap<String, u64>,
-    pub(crate) files: Vec<(String, u64)>,
-    /// Thread seconds of the whole chunk.
-    pub(crate) seconds: f64,
-    /// Of those, the seconds of writing the part files ([`Part::write_seconds`]; 0 in chunk
-    /// records of versions before it).
-    #[serde(default)]
-    pub(crate) write_seconds: f64,
 }
 
 impl Shared<'_> {
@@ -357,18 +342,6 @@ impl Shared<'_> {
         }
         r
     }
-}
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    // A name of this process only: shards of one run starting or finishing at the same moment
-    // write the same files (a shared temporary name made one rename fail).
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, bytes).map_err(io(&tmp))?;
-    std::fs::rename(&tmp, path).map_err(io(path))
 }
 
 /// Rows collected per Arrow batch before they are encoded: bounds memory whatever the chunk
@@ -677,11 +650,9 @@ fn compute_chunk(sh: &Shared, chunk: u64, hold: bool) -> Result<ComputedChunk> {
                             AxisValue::Number(x) => format!("{x}"),
                             AxisValue::Word(w) => w.clone(),
                         };
-                        sh.out
-                            .join("results")
-                            .join(format!("{}={v}", axis.column()))
+                        (sh.folder.results_dir()).join(format!("{}={v}", axis.column()))
                     }
-                    None => sh.out.join("results"),
+                    None => sh.folder.results_dir(),
                 };
                 e.insert(Part::open(sh, dir, chunk, hold)?)
             }
@@ -720,12 +691,7 @@ fn close_chunk(sh: &Shared, c: ComputedChunk) -> Result<ChunkRecord> {
     for (_, part) in c.parts {
         let (path, n, seconds) = part.finish(sh)?;
         write_seconds += seconds;
-        let rel = path
-            .strip_prefix(sh.out)
-            .unwrap_or(&path)
-            .display()
-            .to_string();
-        files.push((rel, n));
+        files.push((sh.folder.relative(&path), n));
     }
     let by_status: BTreeMap<String, u64> = STATUSES
         .iter()
@@ -741,11 +707,7 @@ fn close_chunk(sh: &Shared, c: ComputedChunk) -> Result<ChunkRecord> {
         seconds: c.seconds + t0.elapsed().as_secs_f64(),
         write_seconds,
     };
-    let marker = sh.out.join("_chunks").join(format!("{:06}.json", c.chunk));
-    write_atomic(
-        &marker,
-        serde_json::to_string(&rec).unwrap_or_default().as_bytes(),
-    )?;
+    sh.folder.write_chunk_record(&rec)?;
     Ok(rec)
 }
 
@@ -831,51 +793,13 @@ pub fn run(
         let cases = study.case_count().div_ceil(opts.shard.1.max(1));
         check_table_fits(&arrow_schema(&cols, HashMap::new()), cases)?;
     }
-    let out = opts.out.as_path();
-    let hash = study_hash(study_text, aircraft_text);
-    let manifest_path = out.join("manifest.json");
-    let study_marker = out.join("_study.json");
-    let chunks_dir = out.join("_chunks");
-    if opts.force && out.exists() {
-        remove_outputs(out)?;
-    }
-    if manifest_path.exists() && !opts.resume {
-        return Err(Error::Domain(format!(
-            "{} holds a complete result of this or another study; use --force to overwrite it",
-            out.display()
-        )));
-    }
-    if let Ok(prev) = std::fs::read_to_string(&study_marker) {
-        let same = serde_json::from_str::<serde_json::Value>(&prev)
-            .ok()
-            .and_then(|v| v["hash"].as_str().map(|h| h == hash))
-            .unwrap_or(false);
-        if !same {
-            return Err(Error::Domain(format!(
-                "{} holds results of a different study (or an edited one); use --force to start over",
-                out.display()
-            )));
-        }
-    }
-    std::fs::create_dir_all(&chunks_dir).map_err(io(&chunks_dir))?;
-    let study_doc = serde_json::json!({
-        "name": study.name,
-        "hash": hash,
-        "study": study_text,
-        "aircraft_file": study.aircraft,
-        "aircraft": aircraft_text,
-    });
-    write_atomic(
-        &study_marker,
-        serde_json::to_string_pretty(&study_doc)
-            .unwrap_or_default()
-            .as_bytes(),
-    )?;
+    let marker = StudyMarker::new(study, study_text, aircraft_text);
+    let folder = Folder::open_for_run(opts, &marker)?;
 
     let cols = columns(study).map_err(Error::Domain)?;
     let pairs = [
         ("stabsweep.study", study.name.clone()),
-        ("stabsweep.study_hash", hash.clone()),
+        ("stabsweep.study_hash", marker.hash.clone()),
         ("stabsweep.version", env!("CARGO_PKG_VERSION").to_string()),
         ("stabsweep.schema_version", SCHEMA_VERSION.to_string()),
         ("stabsweep.lateral_convention", "half_span".to_string()),
@@ -895,15 +819,7 @@ pub fn run(
     let (si, sn) = opts.shard;
     let total_chunks = study.chunk_count();
     let mine: Vec<u64> = (0..total_chunks).filter(|c| c % sn == si).collect();
-    let is_done = |c: u64| chunks_dir.join(format!("{c:06}.json")).exists();
-    let (skip, todo): (Vec<u64>, Vec<u64>) = mine.iter().partition(|c| is_done(**c));
-    if !skip.is_empty() && !opts.resume {
-        return Err(Error::Domain(format!(
-            "{} already holds {} finished chunks of this run; use --resume to finish the rest or --force to start over",
-            out.display(),
-            skip.len()
-        )));
-    }
+    let (skip, todo) = folder.chunks_to_run(&mine, opts.resume)?;
     let todo_cases: u64 = todo
         .iter()
         .map(|&c| ((c + 1) * study.chunk_size).min(study.case_count()) - c * study.chunk_size)
@@ -915,7 +831,7 @@ pub fn run(
         cols,
         schema,
         props,
-        out,
+        folder: &folder,
         done: AtomicU64::new(0),
         stop: AtomicBool::new(false),
         warnings,
@@ -986,57 +902,18 @@ pub fn run(
     summary.seconds = t0.elapsed().as_secs_f64();
 
     // Manifest, when every chunk of the study is done (by this or other shards).
-    if (0..total_chunks).all(is_done) {
-        let mut all = Vec::new();
-        for c in 0..total_chunks {
-            let p = chunks_dir.join(format!("{c:06}.json"));
-            let text = std::fs::read_to_string(&p).map_err(io(&p))?;
-            let rec: ChunkRecord = serde_json::from_str(&text)
-                .map_err(|e| Error::Domain(format!("{}: {e}", p.display())))?;
-            all.push(rec);
-        }
-        let mut by_status: BTreeMap<String, u64> = BTreeMap::new();
-        let mut files: Vec<serde_json::Value> = Vec::new();
-        for r in &all {
-            for (k, v) in &r.by_status {
-                *by_status.entry(k.clone()).or_default() += v;
-            }
-            for (f, n) in &r.files {
-                files.push(serde_json::json!({ "path": f, "rows": n }));
-            }
-        }
-        let manifest = serde_json::json!({
-            "complete": true,
-            "study": study.name,
-            "study_hash": hash,
-            "study_text": study_text,
-            // The aircraft as run, so that summaries can evaluate the model again (root finding
-            // along grid lines) without the original files.
-            "aircraft_file": study.aircraft,
-            "aircraft_text": aircraft_text,
-            "aircraft": base.name,
-            "tool_version": env!("CARGO_PKG_VERSION"),
-            "schema_version": SCHEMA_VERSION,
-            "lateral_convention": "half_span",
-            "cases": study.case_count(),
-            "chunks": total_chunks,
-            "chunk_size": study.chunk_size,
-            "by_status": by_status,
-            "shards": { "count": sn, "last_run": si },
-            "compute_seconds": all.iter().map(|r| r.seconds).sum::<f64>(),
-            "write_seconds": all.iter().map(|r| r.write_seconds).sum::<f64>(),
-            "last_run_seconds": summary.seconds,
-            "partition_by": study.partition_by.map(|p| study.axes[p].column()),
-            "files": files,
-        });
-        write_atomic(
-            &manifest_path,
-            serde_json::to_string_pretty(&manifest)
-                .unwrap_or_default()
-                .as_bytes(),
-        )?;
+    if (0..total_chunks).all(|c| folder.is_chunk_done(c)) {
+        let records = folder.chunk_records(total_chunks)?;
+        let manifest = Manifest::new(
+            study,
+            &marker,
+            &base.name,
+            &records,
+            Shards::of_run(si, sn),
+            Some(summary.seconds),
+        );
+        summary.manifest = Some(folder.write_manifest(&manifest)?);
         summary.complete = true;
-        summary.manifest = Some(manifest_path);
     }
     Ok(summary)
 }
@@ -1097,28 +974,6 @@ fn report_progress(sh: &Shared, finished: &AtomicBool, total: u64) {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-}
-
-/// Removes what a previous run left: part files, markers and the manifest (nothing else).
-fn remove_outputs(out: &Path) -> Result<()> {
-    let Ok(entries) = std::fs::read_dir(out) else {
-        return Ok(());
-    };
-    for e in entries.flatten() {
-        let p = e.path();
-        let name = e.file_name().to_string_lossy().to_string();
-        let ours_dir = name == "_chunks" || name == "results";
-        let ours_file = name == "manifest.json"
-            || name == "_study.json"
-            || (name.starts_with("part-") || name.starts_with(".part-"))
-                && (name.ends_with(".parquet") || name.ends_with(".tmp"));
-        if p.is_dir() && ours_dir {
-            std::fs::remove_dir_all(&p).map_err(io(&p))?;
-        } else if p.is_file() && ours_file {
-            std::fs::remove_file(&p).map_err(io(&p))?;
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

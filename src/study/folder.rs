@@ -1,0 +1,507 @@
+//! The output folder of a study run, and the one place that knows its layout, its records and
+//! what may be done with a folder that is not empty:
+//!
+//! - `_study.json` ([`StudyMarker`]): which study the folder holds, written when a run (or a
+//!   shard) starts;
+//! - `results/[<axis>=<value>/]part-<chunk>.parquet`: the part files;
+//! - `_chunks/<chunk>.json` ([`ChunkRecord`]): one per finished chunk, written after its part
+//!   files;
+//! - `manifest.json` ([`Manifest`]): written last, when every chunk of the study is finished
+//!   (by the run or shard that finished last, again by `finalize`); `summarize` adds the
+//!   summaries it wrote under `summaries/`.
+//!
+//! Every record is written whole under a temporary name and renamed ([`write_atomic`]).
+
+use super::runner::{RunOptions, study_hash};
+use super::spec::Study;
+use crate::error::{Error, Result};
+use serde::{Deserialize, Deserializer, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The study a folder holds, `_study.json`: the texts as run, so that a later shard can tell
+/// its own study from another, and `finalize` can read the study without its files.
+///
+/// The fields are in the order of the file (sorted, as the file was written when it was built
+/// as a JSON map). A field missing from the file reads as empty; [`Folder::read_study_marker`]
+/// says which of those a reader needs.
+#[derive(Serialize, Deserialize, Debug, Clone, Default, PartialEq)]
+#[serde(default)]
+pub struct StudyMarker {
+    /// The aircraft file's text as run.
+    pub aircraft: String,
+    /// The aircraft file as the study names it (absent from the markers of early versions).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aircraft_file: Option<String>,
+    /// [`study_hash`] of the two texts.
+    pub hash: String,
+    /// The study's name.
+    pub name: String,
+    /// The study file's text as run.
+    pub study: String,
+}
+
+impl StudyMarker {
+    /// The marker of a run of `study` from these texts.
+    pub fn new(study: &Study, study_text: &str, aircraft_text: &str) -> StudyMarker {
+        StudyMarker {
+            aircraft: aircraft_text.to_string(),
+            aircraft_file: Some(study.aircraft.clone()),
+            hash: study_hash(study_text, aircraft_text),
+            name: study.name.clone(),
+            study: study_text.to_string(),
+        }
+    }
+}
+
+/// One chunk's record, `_chunks/<chunk>.json`: written when its part files are complete, read
+/// by `--resume`, the manifest and `finalize`.
+#[derive(Serialize, Deserialize, Debug, Default, Clone, PartialEq)]
+pub struct ChunkRecord {
+    pub chunk: u64,
+    pub rows: u64,
+    pub by_status: BTreeMap<String, u64>,
+    /// Each part file (relative to the folder) with its rows.
+    pub files: Vec<(String, u64)>,
+    /// Thread seconds of the whole chunk.
+    pub seconds: f64,
+    /// Of those, the seconds of writing the part files (0 in chunk records of versions before
+    /// the write was timed).
+    #[serde(default)]
+    pub write_seconds: f64,
+}
+
+/// A part file of the results, as the manifest lists it.
+#[derive(Serialize, Deserialize, Debug, Clone, Default, PartialEq)]
+pub struct ManifestFile {
+    /// Relative to the folder.
+    pub path: String,
+    pub rows: u64,
+}
+
+/// The shards of the run, in the manifest. A run writes `count` and `last_run`; `finalize`
+/// writes `finalized`, and `done` and `last_run` when it knows the count.
+#[derive(Serialize, Deserialize, Debug, Clone, Default, PartialEq)]
+#[serde(default)]
+pub struct Shards {
+    /// `N` of `--shard I/N` (1 without shards); null when `finalize` was neither given it nor
+    /// found it in an earlier manifest.
+    pub count: Option<u64>,
+    /// Every shard, `0..N`: the shards `finalize` found complete.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub done: Option<Vec<u64>>,
+    /// The manifest was written by `finalize`.
+    #[serde(skip_serializing_if = "is_false")]
+    pub finalized: bool,
+    /// `I` of the shard that completed the study. Outer `None`: the key is absent (`finalize`
+    /// without a shard count); inner `None`: null (`finalize` with no earlier manifest to take
+    /// it from).
+    #[serde(skip_serializing_if = "Option::is_none", deserialize_with = "present")]
+    pub last_run: Option<Option<u64>>,
+}
+
+impl Shards {
+    /// Of a run or shard `index` of `count` that completed the study.
+    pub fn of_run(index: u64, count: u64) -> Shards {
+        Shards {
+            count: Some(count),
+            last_run: Some(Some(index)),
+            ..Shards::default()
+        }
+    }
+
+    /// Of `finalize`, told the shard count or finding it in `previous`, the manifest the
+    /// shard that finished last wrote.
+    pub fn finalized(count: Option<u64>, previous: Option<&Manifest>) -> Shards {
+        match count {
+            Some(n) => Shards {
+                count: Some(n),
+                last_run: Some(previous.and_then(|m| m.shards.last_run.flatten())),
+                done: Some((0..n).collect()),
+                finalized: true,
+            },
+            None => Shards {
+                finalized: true,
+                ..Shards::default()
+            },
+        }
+    }
+}
+
+fn is_false(b: &bool) -> bool {
+    !b
+}
+
+/// A key that is there, null or not: `Some` (a missing key is the field's default, `None`).
+fn present<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> std::result::Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
+}
+
+/// `manifest.json`: the study complete, what it holds and how it was run.
+///
+/// The fields are in the order of the file (sorted, as the file was written when it was built
+/// as a JSON map). A field missing from the file (a manifest of an earlier version) reads as
+/// its default, so that each reader can say what it misses; the optional fields that are
+/// absent stay absent when the manifest is written again.
+#[derive(Serialize, Deserialize, Debug, Clone, Default, PartialEq)]
+#[serde(default)]
+pub struct Manifest {
+    /// The aircraft's name.
+    pub aircraft: String,
+    /// The aircraft file as the study names it.
+    pub aircraft_file: String,
+    /// The aircraft as run, so that summaries can evaluate the model again (root finding along
+    /// grid lines) without the original files; absent from manifests of versions before it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aircraft_text: Option<String>,
+    pub by_status: BTreeMap<String, u64>,
+    pub cases: u64,
+    pub chunk_size: u64,
+    pub chunks: u64,
+    pub complete: bool,
+    /// Thread seconds of every chunk.
+    pub compute_seconds: f64,
+    /// Every part file, chunk by chunk.
+    pub files: Vec<ManifestFile>,
+    /// Wall seconds of the run or shard that completed the study (null when `finalize` had no
+    /// earlier manifest to take it from).
+    pub last_run_seconds: Option<f64>,
+    pub lateral_convention: String,
+    /// The column of the axis the results are partitioned by.
+    pub partition_by: Option<String>,
+    pub schema_version: String,
+    pub shards: Shards,
+    /// The study's name.
+    pub study: String,
+    pub study_hash: String,
+    pub study_text: String,
+    /// The summaries' files (relative to the folder), listed by `summarize`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub summaries: Option<Vec<String>>,
+    pub tool_version: String,
+    /// Of [`Manifest::compute_seconds`], those of writing the part files; absent from
+    /// manifests of versions before the write was timed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub write_seconds: Option<f64>,
+    /// Keys this version does not know (written by another one): kept as they are when
+    /// `summarize` writes the manifest again.
+    #[serde(flatten)]
+    pub other: serde_json::Map<String, serde_json::Value>,
+}
+
+impl Manifest {
+    /// The manifest of `study` complete: its marker, its aircraft's name, the records of every
+    /// chunk in chunk order, its shards and the wall seconds of the run that completed it.
+    pub fn new(
+        study: &Study,
+        marker: &StudyMarker,
+        aircraft_name: &str,
+        records: &[ChunkRecord],
+        shards: Shards,
+        last_run_seconds: Option<f64>,
+    ) -> Manifest {
+        let mut by_status: BTreeMap<String, u64> = BTreeMap::new();
+        let mut files = Vec::new();
+        for r in records {
+            for (k, v) in &r.by_status {
+                *by_status.entry(k.clone()).or_default() += v;
+            }
+            for (f, n) in &r.files {
+                files.push(ManifestFile {
+                    path: f.clone(),
+                    rows: *n,
+                });
+            }
+        }
+        Manifest {
+            aircraft: aircraft_name.to_string(),
+            aircraft_file: (marker.aircraft_file.clone()).unwrap_or_else(|| study.aircraft.clone()),
+            aircraft_text: Some(marker.aircraft.clone()),
+            by_status,
+            cases: study.case_count(),
+            chunk_size: study.chunk_size,
+            chunks: study.chunk_count(),
+            complete: true,
+            compute_seconds: records.iter().map(|r| r.seconds).sum::<f64>(),
+            files,
+            last_run_seconds,
+            lateral_convention: "half_span".to_string(),
+            partition_by: study.partition_by.map(|p| study.axes[p].column()),
+            schema_version: super::columns::SCHEMA_VERSION.to_string(),
+            shards,
+            study: study.name.clone(),
+            study_hash: marker.hash.clone(),
+            study_text: marker.study.clone(),
+            summaries: None,
+            tool_version: env!("CARGO_PKG_VERSION").to_string(),
+            write_seconds: Some(records.iter().map(|r| r.write_seconds).sum::<f64>()),
+            other: serde_json::Map::new(),
+        }
+    }
+}
+
+/// What `_chunks/<chunk>.json` holds.
+pub enum ChunkRead {
+    /// No record: the chunk is not finished.
+    Missing,
+    /// A record that is not one, with the reason (its path first).
+    Unreadable(String),
+    Record(ChunkRecord),
+}
+
+/// An output folder ([the module](self)).
+#[derive(Debug, Clone)]
+pub struct Folder {
+    out: PathBuf,
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+impl Folder {
+    /// The folder `out`, as it is (nothing is read or checked).
+    pub fn at(out: &Path) -> Folder {
+        Folder {
+            out: out.to_path_buf(),
+        }
+    }
+
+    /// Opens `opts.out` for a run of the study of `marker`, and writes the marker. With
+    /// `--force` what an earlier run left is removed first ([`remove_outputs`]). Refused: a
+    /// folder with a manifest (a complete result), unless `--resume`; a folder whose marker is
+    /// another study's (or unreadable). Whether finished chunks may be skipped is
+    /// [`Folder::chunks_to_run`].
+    pub fn open_for_run(opts: &RunOptions, marker: &StudyMarker) -> Result<Folder> {
+        let folder = Folder::at(&opts.out);
+        let out = folder.out.as_path();
+        if opts.force && out.exists() {
+            remove_outputs(out)?;
+        }
+        if folder.manifest_path().exists() && !opts.resume {
+            return Err(Error::Domain(format!(
+                "{} holds a complete result of this or another study; use --force to overwrite it",
+                out.display()
+            )));
+        }
+        let marker_path = folder.study_marker_path();
+        if let Ok(prev) = std::fs::read_to_string(&marker_path) {
+            let same =
+                serde_json::from_str::<StudyMarker>(&prev).is_ok_and(|m| m.hash == marker.hash);
+            if !same {
+                return Err(Error::Domain(format!(
+                    "{} holds results of a different study (or an edited one); use --force to start over",
+                    out.display()
+                )));
+            }
+        }
+        let chunks_dir = folder.chunks_dir();
+        std::fs::create_dir_all(&chunks_dir).map_err(io(&chunks_dir))?;
+        write_atomic(&marker_path, &to_json_pretty(marker, &marker_path)?)?;
+        Ok(folder)
+    }
+
+    /// The chunks of `mine` already finished (a record in `_chunks/`) and those to run.
+    /// Finished chunks are refused unless `resume`.
+    pub fn chunks_to_run(&self, mine: &[u64], resume: bool) -> Result<(Vec<u64>, Vec<u64>)> {
+        let (skip, todo): (Vec<u64>, Vec<u64>) = mine.iter().partition(|c| self.is_chunk_done(**c));
+        if !skip.is_empty() && !resume {
+            return Err(Error::Domain(format!(
+                "{} already holds {} finished chunks of this run; use --resume to finish the rest or --force to start over",
+                self.out.display(),
+                skip.len()
+            )));
+        }
+        Ok((skip, todo))
+    }
+
+    /// The folder's path.
+    pub fn root(&self) -> &Path {
+        &self.out
+    }
+
+    pub fn manifest_path(&self) -> PathBuf {
+        self.out.join("manifest.json")
+    }
+
+    pub fn study_marker_path(&self) -> PathBuf {
+        self.out.join("_study.json")
+    }
+
+    pub fn chunks_dir(&self) -> PathBuf {
+        self.out.join("_chunks")
+    }
+
+    pub fn chunk_record_path(&self, chunk: u64) -> PathBuf {
+        self.chunks_dir().join(format!("{chunk:06}.json"))
+    }
+
+    /// The part files' folder (`results/`, with a folder per partition value below it).
+    pub fn results_dir(&self) -> PathBuf {
+        self.out.join("results")
+    }
+
+    pub fn summaries_dir(&self) -> PathBuf {
+        self.out.join("summaries")
+    }
+
+    /// A file that a record lists (by its path relative to the folder).
+    pub fn file(&self, relative: &str) -> PathBuf {
+        self.out.join(relative)
+    }
+
+    /// `path` as a record lists it: relative to the folder (as it is when outside it).
+    pub fn relative(&self, path: &Path) -> String {
+        path.strip_prefix(&self.out)
+            .unwrap_or(path)
+            .display()
+            .to_string()
+    }
+
+    /// Chunk `chunk` is finished: it has a record.
+    pub fn is_chunk_done(&self, chunk: u64) -> bool {
+        self.chunk_record_path(chunk).exists()
+    }
+
+    /// Writes the record of a chunk whose part files are complete.
+    pub fn write_chunk_record(&self, rec: &ChunkRecord) -> Result<()> {
+        let path = self.chunk_record_path(rec.chunk);
+        let text = serde_json::to_string(rec)
+            .map_err(|e| Error::Domain(format!("{}: {e}", path.display())))?;
+        write_atomic(&path, text.as_bytes())
+    }
+
+    /// The record of chunk `chunk`, if there is one; an error only when it cannot be read.
+    pub fn read_chunk_record(&self, chunk: u64) -> Result<ChunkRead> {
+        let path = self.chunk_record_path(chunk);
+        match std::fs::read_to_string(&path) {
+            Ok(text) => Ok(match parse_chunk_record(&text, &path) {
+                Ok(rec) => ChunkRead::Record(rec),
+                Err(why) => ChunkRead::Unreadable(why),
+            }),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(ChunkRead::Missing),
+            Err(e) => Err(io(&path)(e)),
+        }
+    }
+
+    /// The records of chunks `0..chunks`, every one of which must be there and readable.
+    pub fn chunk_records(&self, chunks: u64) -> Result<Vec<ChunkRecord>> {
+        (0..chunks)
+            .map(|c| {
+                let path = self.chunk_record_path(c);
+                let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+                parse_chunk_record(&text, &path).map_err(Error::Domain)
+            })
+            .collect()
+    }
+
+    /// The study marker, for a reader that takes the study from it (`finalize`): it must be
+    /// there, hold the study, the aircraft and the hash, and the hash must be that of the two
+    /// texts.
+    pub fn read_study_marker(&self) -> Result<StudyMarker> {
+        let path = self.study_marker_path();
+        let marker: StudyMarker = match std::fs::read_to_string(&path) {
+            Ok(t) => serde_json::from_str(&t)
+                .map_err(|e| Error::Domain(format!("{}: {e}", path.display())))?,
+            Err(source) => {
+                return Err(Error::Io {
+                    path: format!(
+                        "{} (not the output folder of `stabsweep run`? no shard has started here)",
+                        path.display()
+                    ),
+                    source,
+                });
+            }
+        };
+        for (k, v) in [
+            ("study", &marker.study),
+            ("aircraft", &marker.aircraft),
+            ("hash", &marker.hash),
+        ] {
+            if v.is_empty() {
+                return Err(Error::Domain(format!("{}: `{k}` missing", path.display())));
+            }
+        }
+        if study_hash(&marker.study, &marker.aircraft) != marker.hash {
+            return Err(Error::Domain(format!(
+                "{}: the study hash does not match its study and aircraft text (edited by hand, or \
+                 written by another version of stabsweep)",
+                path.display()
+            )));
+        }
+        Ok(marker)
+    }
+
+    /// The manifest: there when the study is complete.
+    pub fn read_manifest(&self) -> Result<Manifest> {
+        let path = self.manifest_path();
+        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io {
+            path: format!("{} (not a finished study run?)", path.display()),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|e| Error::Domain(format!("{}: {e}", path.display())))
+    }
+
+    /// Writes the manifest (replacing the one there); returns its path.
+    pub fn write_manifest(&self, manifest: &Manifest) -> Result<PathBuf> {
+        let path = self.manifest_path();
+        write_atomic(&path, &to_json_pretty(manifest, &path)?)?;
+        Ok(path)
+    }
+
+    /// The summaries `manifest` lists whose files are there.
+    pub fn summaries_present(&self, manifest: &Manifest) -> Vec<String> {
+        (manifest.summaries.iter().flatten())
+            .filter(|p| self.file(p).is_file())
+            .cloned()
+            .collect()
+    }
+}
+
+fn parse_chunk_record(text: &str, path: &Path) -> std::result::Result<ChunkRecord, String> {
+    serde_json::from_str(text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn to_json_pretty<T: Serialize>(value: &T, path: &Path) -> Result<Vec<u8>> {
+    serde_json::to_vec_pretty(value).map_err(|e| Error::Domain(format!("{}: {e}", path.display())))
+}
+
+/// Writes `bytes` to `path` whole or not at all: into a temporary file beside it, renamed.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    // A name of this process only: shards of one run starting or finishing at the same moment
+    // write the same files (a shared temporary name made one rename fail).
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(io(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(io(path))
+}
+
+/// Removes what a previous run left: part files, markers and the manifest (nothing else).
+fn remove_outputs(out: &Path) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        let name = e.file_name().to_string_lossy().to_string();
+        let ours_dir = name == "_chunks" || name == "results";
+        let ours_file = name == "manifest.json"
+            || name == "_study.json"
+            || (name.starts_with("part-") || name.starts_with(".part-"))
+                && (name.ends_with(".parquet") || name.ends_with(".tmp"));
+        if p.is_dir() && ours_dir {
+            std::fs::remove_dir_all(&p).map_err(io(&p))?;
+        } else if p.is_file() && ours_file {
+            std::fs::remove_file(&p).map_err(io(&p))?;
+        }
+    }
+    Ok(())
+}
