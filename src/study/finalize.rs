@@ -7,9 +7,7 @@
 //! files with row counts, chunks, shards. When anything is missing it writes nothing and names
 //! the shard(s) and chunk(s) to run again.
 
-use super::columns::SCHEMA_VERSION;
-use super::folder::ChunkRecord;
-use super::runner::study_hash;
+use super::folder::{ChunkRead, ChunkRecord, Folder, Manifest, Shards};
 use super::spec::Study;
 use crate::error::{Error, Result};
 use parquet::file::reader::{FileReader, SerializedFileReader};
@@ -53,55 +51,26 @@ pub fn finalize_with(out: &Path, shards: Option<u64>) -> Result<FinalizeReport> 
     if shards == Some(0) {
         return Err(Error::Domain("the shard count must be at least 1".into()));
     }
-    let study_marker = out.join("_study.json");
-    let manifest_path = out.join("manifest.json");
-    let previous: Option<serde_json::Value> = std::fs::read_to_string(&manifest_path)
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
-    let doc: serde_json::Value = match std::fs::read_to_string(&study_marker) {
-        Ok(t) => serde_json::from_str(&t)
-            .map_err(|e| Error::Domain(format!("{}: {e}", study_marker.display())))?,
-        Err(source) => {
-            return Err(Error::Io {
-                path: format!(
-                    "{} (not the output folder of `stabsweep run`? no shard has started here)",
-                    study_marker.display()
-                ),
-                source,
-            });
-        }
-    };
-    let field = |k: &str| -> Result<String> {
-        doc[k]
-            .as_str()
-            .map(str::to_string)
-            .ok_or_else(|| Error::Domain(format!("{}: `{k}` missing", study_marker.display())))
-    };
-    let study_text = field("study")?;
-    let aircraft_text = field("aircraft")?;
-    let hash = field("hash")?;
-    if study_hash(&study_text, &aircraft_text) != hash {
-        return Err(Error::Domain(format!(
-            "{}: the study hash does not match its study and aircraft text (edited by hand, or \
-             written by another version of stabsweep)",
-            study_marker.display()
-        )));
-    }
-    let study = Study::parse(&study_text, &format!("{} [study]", study_marker.display()))?;
+    let folder = Folder::at(out);
+    // The manifest the shard that finished last wrote, if any: its shard count, and what
+    // is kept of it.
+    let previous: Option<Manifest> = folder.read_manifest().ok();
+    let marker = folder.read_study_marker()?;
+    let marker_path = folder.study_marker_path();
+    let study = Study::parse(&marker.study, &format!("{} [study]", marker_path.display()))?;
     let base = crate::aircraft::load_aircraft(
-        &aircraft_text,
-        &format!("{} [aircraft]", study_marker.display()),
+        &marker.aircraft,
+        &format!("{} [aircraft]", marker_path.display()),
         &study.fixed,
     )?;
 
     let shard_count = shards.or_else(|| {
         previous
             .as_ref()
-            .and_then(|m| m["shards"]["count"].as_u64())
+            .and_then(|m| m.shards.count)
             .filter(|n| *n > 0)
     });
     let total_chunks = study.chunk_count();
-    let chunks_dir = out.join("_chunks");
 
     // Every chunk: its record, and every file it lists as the record says.
     let mut missing: Vec<u64> = Vec::new();
@@ -109,26 +78,21 @@ pub fn finalize_with(out: &Path, shards: Option<u64>) -> Result<FinalizeReport> 
     let mut records: Vec<ChunkRecord> = Vec::with_capacity(total_chunks as usize);
     let mut listed: BTreeSet<PathBuf> = BTreeSet::new();
     for c in 0..total_chunks {
-        let p = chunks_dir.join(format!("{c:06}.json"));
-        let text = match std::fs::read_to_string(&p) {
-            Ok(t) => t,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+        let rec = match folder.read_chunk_record(c)? {
+            ChunkRead::Record(r) => r,
+            ChunkRead::Missing => {
                 missing.push(c);
                 continue;
             }
-            Err(e) => return Err(io(&p)(e)),
-        };
-        let rec: ChunkRecord = match serde_json::from_str(&text) {
-            Ok(r) => r,
-            Err(e) => {
-                broken.push((c, format!("unreadable record {}: {e}", p.display())));
+            ChunkRead::Unreadable(why) => {
+                broken.push((c, format!("unreadable record {why}")));
                 continue;
             }
         };
-        match check_chunk(out, &study, &hash, c, &rec) {
+        match check_chunk(&folder, &study, &marker.hash, c, &rec) {
             Ok(()) => {
                 for (f, _) in &rec.files {
-                    listed.insert(out.join(f));
+                    listed.insert(folder.file(f));
                 }
                 records.push(rec);
             }
@@ -139,13 +103,13 @@ pub fn finalize_with(out: &Path, shards: Option<u64>) -> Result<FinalizeReport> 
     // Nothing temporary, and no part file that no record lists (readers would count it).
     let mut strays: Vec<String> = Vec::new();
     let mut temporaries: Vec<String> = Vec::new();
-    for dir in [out.join("results"), chunks_dir.clone()] {
+    for dir in [folder.results_dir(), folder.chunks_dir()] {
         walk(&dir, &mut |p: &Path| {
             let name = p
                 .file_name()
                 .map(|n| n.to_string_lossy().to_string())
                 .unwrap_or_default();
-            let rel = p.strip_prefix(out).unwrap_or(p).display().to_string();
+            let rel = folder.relative(p);
             if name.ends_with(".tmp") {
                 temporaries.push(rel);
             } else if name.ends_with(".parquet")
@@ -194,76 +158,29 @@ pub fn finalize_with(out: &Path, shards: Option<u64>) -> Result<FinalizeReport> 
     }
 
     // Everything is there: the manifest, as the runner writes it after a complete run.
-    let mut by_status: BTreeMap<String, u64> = BTreeMap::new();
-    let mut files: Vec<serde_json::Value> = Vec::new();
-    for r in &records {
-        for (k, v) in &r.by_status {
-            *by_status.entry(k.clone()).or_default() += v;
-        }
-        for (f, n) in &r.files {
-            files.push(serde_json::json!({ "path": f, "rows": n }));
-        }
-    }
-    let prev = |k: &str| previous.as_ref().map(|m| m[k].clone());
-    let shards_doc = match shard_count {
-        Some(n) => serde_json::json!({
-            "count": n,
-            "last_run": previous.as_ref().map(|m| m["shards"]["last_run"].clone()),
-            "done": (0..n).collect::<Vec<u64>>(),
-            "finalized": true,
-        }),
-        None => serde_json::json!({ "count": null, "finalized": true }),
-    };
-    let mut manifest = serde_json::json!({
-        "complete": true,
-        "study": study.name,
-        "study_hash": hash,
-        "study_text": study_text,
-        "aircraft_file": doc["aircraft_file"].as_str().unwrap_or(&study.aircraft),
-        "aircraft_text": aircraft_text,
-        "aircraft": base.name,
-        "tool_version": env!("CARGO_PKG_VERSION"),
-        "schema_version": SCHEMA_VERSION,
-        "lateral_convention": "half_span",
-        "cases": study.case_count(),
-        "chunks": total_chunks,
-        "chunk_size": study.chunk_size,
-        "by_status": by_status,
-        "shards": shards_doc,
-        "compute_seconds": records.iter().map(|r| r.seconds).sum::<f64>(),
-        "write_seconds": records.iter().map(|r| r.write_seconds).sum::<f64>(),
-        "last_run_seconds": prev("last_run_seconds").unwrap_or(serde_json::Value::Null),
-        "partition_by": study.partition_by.map(|p| study.axes[p].column()),
-        "files": files,
-    });
+    let mut manifest = Manifest::new(
+        &study,
+        &marker,
+        &base.name,
+        &records,
+        Shards::finalized(shard_count, previous.as_ref()),
+        previous.as_ref().and_then(|m| m.last_run_seconds),
+    );
     // Summaries computed earlier (by the shard that finished last) stay listed while their
     // files are there: they were computed from these same results.
-    if let Some(list) = prev("summaries").and_then(|v| v.as_array().cloned()) {
-        let kept: Vec<serde_json::Value> = list
-            .into_iter()
-            .filter(|v| v.as_str().is_some_and(|p| out.join(p).is_file()))
-            .collect();
-        if !kept.is_empty() {
-            manifest["summaries"] = serde_json::Value::Array(kept);
-        }
+    if let Some(kept) = (previous.as_ref())
+        .map(|m| folder.summaries_present(m))
+        .filter(|kept| !kept.is_empty())
+    {
+        manifest.summaries = Some(kept);
     }
-    let text = serde_json::to_string_pretty(&manifest)
-        .map_err(|e| Error::Domain(format!("manifest: {e}")))?;
-    write_atomic(&manifest_path, text.as_bytes())?;
     Ok(FinalizeReport {
-        manifest: manifest_path,
+        manifest: folder.write_manifest(&manifest)?,
         study: study.name.clone(),
         cases: study.case_count(),
         chunks: total_chunks,
-        files: files.len(),
-        by_status: manifest["by_status"]
-            .as_object()
-            .map(|o| {
-                o.iter()
-                    .map(|(k, v)| (k.clone(), v.as_u64().unwrap_or(0)))
-                    .collect()
-            })
-            .unwrap_or_default(),
+        files: manifest.files.len(),
+        by_status: manifest.by_status,
         shards: shard_count,
         replaced: previous.is_some(),
     })
@@ -276,7 +193,7 @@ fn chunk_rows(study: &Study, c: u64) -> u64 {
 
 /// Checks one chunk record against the study and the files it lists; the reason when it fails.
 fn check_chunk(
-    out: &Path,
+    folder: &Folder,
     study: &Study,
     hash: &str,
     c: u64,
@@ -297,8 +214,7 @@ fn check_chunk(
         ));
     }
     for (f, n) in &rec.files {
-        let p = out.join(f);
-        let file = std::fs::File::open(&p).map_err(|e| format!("{f}: {e}"))?;
+        let file = std::fs::File::open(folder.file(f)).map_err(|e| format!("{f}: {e}"))?;
         let reader = SerializedFileReader::new(file)
             .map_err(|e| format!("{f}: not a complete Parquet file ({e})"))?;
         let meta = reader.metadata().file_metadata();
@@ -433,16 +349,6 @@ fn refusal(
         ));
     }
     lines.join("\n")
-}
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    std::fs::write(&tmp, bytes).map_err(io(&tmp))?;
-    std::fs::rename(&tmp, path).map_err(io(path))
 }
 
 #[cfg(test)]
