@@ -227,7 +227,7 @@ pub fn plot_all(out: &Path, format: Format) -> Result<Vec<PathBuf>> {
         },
     )
     .map_err(|e| Error::Domain(e.to_string()))?;
-    let values = manifest["aircraft_text"].as_str().and_then(|t| {
+    let values = manifest.aircraft_text.as_deref().and_then(|t| {
         let mut v = crate::aircraft::Values::parse(t, "aircraft_text").ok()?;
         for f in &study.fixed {
             v.set(f).ok()?;
@@ -732,10 +732,7 @@ fn trim_curves(run: &mut Run) -> Result<()> {
         run.design.stick_force,
     );
     let ht = &run.aircraft.horizontal_tail;
-    let (lo, hi) = (
-        ht.elevator_min.to_degrees(),
-        ht.elevator_max.to_degrees(),
-    );
+    let (lo, hi) = (ht.elevator_min.to_degrees(), ht.elevator_max.to_degrees());
     // Elevator limits: drawn when they are within 1.2 times the curves' span of them (a
     // farther one would squeeze the curves), else named in the note.
     let ys: Vec<f64> = eta_curves

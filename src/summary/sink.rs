@@ -208,7 +208,7 @@ const SUMMARY_COLUMNS: &[(&str, &str, &str, &str)] = &[
 
 impl Meanings {
     /// For a study's summaries, with the file metadata of its manifest.
-    pub fn new(study: &Study, manifest: &serde_json::Value) -> Result<Meanings> {
+    pub fn new(study: &Study, manifest: &crate::study::folder::Manifest) -> Result<Meanings> {
         let mut table: HashMap<String, Meaning> = HashMap::new();
         let mut all = study.clone();
         all.columns = crate::study::spec::ColumnChoice::All;
@@ -223,10 +223,9 @@ impl Meanings {
                 eq.to_string(),
             ));
         }
-        let text = |k: &str| manifest[k].as_str().unwrap_or_default().to_string();
         let file = vec![
             ("stabsweep.study".into(), study.name.clone()),
-            ("stabsweep.study_hash".into(), text("study_hash")),
+            ("stabsweep.study_hash".into(), manifest.study_hash.clone()),
             (
                 "stabsweep.version".into(),
                 env!("CARGO_PKG_VERSION").to_string(),
@@ -236,7 +235,7 @@ impl Meanings {
                 crate::study::columns::SCHEMA_VERSION.to_string(),
             ),
             ("stabsweep.lateral_convention".into(), "half_span".into()),
-            ("stabsweep.aircraft".into(), text("aircraft")),
+            ("stabsweep.aircraft".into(), manifest.aircraft.clone()),
         ];
         Ok(Meanings { table, file })
     }

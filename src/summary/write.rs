@@ -4,6 +4,7 @@
 use super::sink::{Meanings, SummaryWriter, write_frame};
 use super::tables::{self, TailSizingSpec};
 use crate::error::{Error, InputIssue, Result};
+use crate::study::folder::{Folder, Manifest};
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -25,24 +26,13 @@ fn domain(e: impl std::fmt::Display) -> Error {
 }
 
 /// The study and aircraft of a finished run, from its manifest.
-pub fn study_of(
-    out: &Path,
-) -> Result<(
-    crate::study::Study,
-    crate::aircraft::Aircraft,
-    serde_json::Value,
-)> {
-    let path = out.join("manifest.json");
-    let text = std::fs::read_to_string(&path).map_err(|source| Error::Io {
-        path: format!("{} (not a finished study run?)", path.display()),
-        source,
-    })?;
-    let manifest: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| Error::Domain(format!("{}: {e}", path.display())))?;
+pub fn study_of(out: &Path) -> Result<(crate::study::Study, crate::aircraft::Aircraft, Manifest)> {
+    let folder = Folder::at(out);
+    let manifest = folder.read_manifest()?;
+    let path = folder.manifest_path();
     let name = format!("{} [study_text]", path.display());
-    let study =
-        crate::study::Study::parse(manifest["study_text"].as_str().unwrap_or_default(), &name)?;
-    let ac_text = manifest["aircraft_text"].as_str().ok_or_else(|| {
+    let study = crate::study::Study::parse(&manifest.study_text, &name)?;
+    let ac_text = manifest.aircraft_text.as_deref().ok_or_else(|| {
         Error::Input(vec![InputIssue {
             file: path.display().to_string(),
             line: None,
@@ -78,7 +68,8 @@ fn summarize_all(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
         }
     }
     let (study, aircraft, mut manifest) = study_of(out)?;
-    let dir = out.join("summaries");
+    let folder = Folder::at(out);
+    let dir = folder.summaries_dir();
     std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
         path: dir.display().to_string(),
         source,
@@ -156,40 +147,16 @@ fn summarize_all(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
             written.extend(write_frame(&dir, "stabilizer_trim", &meanings, df)?);
         }
     }
-    let mut listed: Vec<String> = written
-        .iter()
-        .map(|p| p.strip_prefix(out).unwrap_or(p).display().to_string())
-        .collect();
+    let mut listed: Vec<String> = written.iter().map(|p| folder.relative(p)).collect();
     // `--only` rewrites one summary: the others computed earlier stay listed while their files
     // are there (they come from the same results).
     if only.is_some() {
-        let earlier = manifest["summaries"]
-            .as_array()
-            .cloned()
-            .unwrap_or_default();
-        let kept: Vec<String> = earlier
-            .iter()
-            .filter_map(|v| v.as_str())
-            .filter(|p| !listed.iter().any(|l| l == p) && out.join(p).is_file())
-            .map(String::from)
-            .collect();
+        let mut kept = folder.summaries_present(&manifest);
+        kept.retain(|p| !listed.contains(p));
         listed.splice(0..0, kept);
     }
-    manifest["summaries"] = serde_json::json!(listed);
-    let mpath = out.join("manifest.json");
-    let tmp = out.join(".manifest.json.tmp");
-    std::fs::write(
-        &tmp,
-        serde_json::to_string_pretty(&manifest).unwrap_or_default(),
-    )
-    .map_err(|source| Error::Io {
-        path: tmp.display().to_string(),
-        source,
-    })?;
-    std::fs::rename(&tmp, &mpath).map_err(|source| Error::Io {
-        path: mpath.display().to_string(),
-        source,
-    })?;
+    manifest.summaries = Some(listed);
+    folder.write_manifest(&manifest)?;
     Ok(written)
 }
 
