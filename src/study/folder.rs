@@ -505,3 +505,175 @@ fn remove_outputs(out: &Path) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three cases in chunks of two (smaller than a study file may ask for).
+    fn study() -> Study {
+        let mut s = Study::parse(
+            "[study]\nname = \"t\"\naircraft = \"aircraft/a300.toml\"\n\
+             partition_by = \"flight.speed\"\n\
+             [[axis]]\npath = \"flight.speed\"\nvalues = [100.0, 150.0, 200.0]\n",
+            "t.toml",
+        )
+        .unwrap();
+        s.chunk_size = 2;
+        s
+    }
+
+    fn records() -> Vec<ChunkRecord> {
+        let rec = |chunk: u64, files: &[(&str, u64)]| ChunkRecord {
+            chunk,
+            rows: files.iter().map(|f| f.1).sum(),
+            by_status: [("ok".to_string(), files.iter().map(|f| f.1).sum())].into(),
+            files: files.iter().map(|(p, n)| (p.to_string(), *n)).collect(),
+            seconds: 0.25,
+            write_seconds: 0.125,
+        };
+        vec![
+            rec(
+                0,
+                &[
+                    ("results/flight_speed=100/part-000000.parquet", 1),
+                    ("results/flight_speed=150/part-000000.parquet", 1),
+                ],
+            ),
+            rec(1, &[("results/flight_speed=200/part-000001.parquet", 1)]),
+        ]
+    }
+
+    /// The files are written with their keys sorted, as they were when built as JSON maps
+    /// (serde_json's map is sorted): the fields are declared in that order.
+    #[test]
+    fn records_are_written_with_sorted_keys() {
+        let study = study();
+        let marker = StudyMarker::new(&study, "study text", "aircraft text");
+        let mut manifest = Manifest::new(
+            &study,
+            &marker,
+            "A300",
+            &records(),
+            Shards::finalized(Some(2), None),
+            Some(1.5),
+        );
+        manifest.summaries = Some(vec!["summaries/tail_sizing.csv".into()]);
+        for text in [
+            serde_json::to_string_pretty(&manifest).unwrap(),
+            serde_json::to_string_pretty(&marker).unwrap(),
+        ] {
+            let sorted: serde_json::Value = serde_json::from_str(&text).unwrap();
+            assert_eq!(text, serde_json::to_string_pretty(&sorted).unwrap());
+        }
+    }
+
+    /// What the runner and `finalize` wrote as JSON maps, key for key and value for value.
+    #[test]
+    fn manifest_and_shards_are_the_json_of_the_runner_and_finalize() {
+        let study = study();
+        let marker = StudyMarker::new(&study, "study text", "aircraft text");
+        let m = Manifest::new(
+            &study,
+            &marker,
+            "A300",
+            &records(),
+            Shards::of_run(1, 2),
+            Some(1.5),
+        );
+        let expected = serde_json::json!({
+            "complete": true,
+            "study": "t",
+            "study_hash": study_hash("study text", "aircraft text"),
+            "study_text": "study text",
+            "aircraft_file": "aircraft/a300.toml",
+            "aircraft_text": "aircraft text",
+            "aircraft": "A300",
+            "tool_version": env!("CARGO_PKG_VERSION"),
+            "schema_version": super::super::columns::SCHEMA_VERSION,
+            "lateral_convention": "half_span",
+            "cases": 3,
+            "chunks": 2,
+            "chunk_size": 2,
+            "by_status": { "ok": 3 },
+            "shards": { "count": 2, "last_run": 1 },
+            "compute_seconds": 0.5,
+            "write_seconds": 0.25,
+            "last_run_seconds": 1.5,
+            "partition_by": "flight_speed",
+            "files": [
+                { "path": "results/flight_speed=100/part-000000.parquet", "rows": 1 },
+                { "path": "results/flight_speed=150/part-000000.parquet", "rows": 1 },
+                { "path": "results/flight_speed=200/part-000001.parquet", "rows": 1 },
+            ],
+        });
+        assert_eq!(serde_json::to_value(&m).unwrap(), expected);
+        let previous = m;
+        for (count, shards) in [
+            (
+                Some(2),
+                serde_json::json!({
+                    "count": 2, "last_run": 1, "done": [0, 1], "finalized": true,
+                }),
+            ),
+            (
+                None,
+                serde_json::json!({ "count": null, "finalized": true }),
+            ),
+        ] {
+            let s = Shards::finalized(count, Some(&previous));
+            assert_eq!(serde_json::to_value(&s).unwrap(), shards);
+        }
+        // With no earlier manifest, the shard that completed the study is not known.
+        assert_eq!(
+            serde_json::to_value(Shards::finalized(Some(1), None)).unwrap(),
+            serde_json::json!({ "count": 1, "last_run": null, "done": [0], "finalized": true }),
+        );
+    }
+
+    /// A manifest read and written again is the same JSON, the keys a version does not write
+    /// absent and those it does not know kept, and its shards read as written.
+    #[test]
+    fn a_manifest_read_and_written_again_is_unchanged() {
+        let text = r#"{
+  "aircraft": "A300",
+  "by_status": { "ok": 3 },
+  "cases": 3,
+  "complete": true,
+  "from_another_version": { "x": [1, 2.5] },
+  "last_run_seconds": null,
+  "partition_by": null,
+  "shards": { "count": 2, "done": [0, 1], "finalized": true, "last_run": null },
+  "study_text": "s"
+}"#;
+        let m: Manifest = serde_json::from_str(text).unwrap();
+        assert_eq!(m.shards.last_run, Some(None));
+        assert_eq!(m.aircraft_text, None);
+        assert_eq!(m.write_seconds, None);
+        let again: serde_json::Value = serde_json::to_value(&m).unwrap();
+        let mut expected: serde_json::Value = serde_json::from_str(text).unwrap();
+        // Fields the type always writes, at their defaults.
+        for (k, v) in [
+            ("aircraft_file", serde_json::json!("")),
+            ("chunk_size", serde_json::json!(0)),
+            ("chunks", serde_json::json!(0)),
+            ("compute_seconds", serde_json::json!(0.0)),
+            ("files", serde_json::json!([])),
+            ("lateral_convention", serde_json::json!("")),
+            ("schema_version", serde_json::json!("")),
+            ("study", serde_json::json!("")),
+            ("study_hash", serde_json::json!("")),
+            ("tool_version", serde_json::json!("")),
+        ] {
+            expected[k] = v;
+        }
+        assert_eq!(again, expected);
+        let no_last_run: Shards =
+            serde_json::from_str(r#"{"count": null, "finalized": true}"#).unwrap();
+        assert_eq!(no_last_run.last_run, None);
+        assert_eq!(
+            serde_json::to_string(&no_last_run).unwrap(),
+            r#"{"count":null,"finalized":true}"#
+        );
+    }
+}
