@@ -10,7 +10,7 @@
 //!   (by the run or shard that finished last, again by `finalize`); `summarize` adds the
 //!   summaries it wrote under `summaries/`.
 //!
-//! Every record is written whole under a temporary name and renamed ([`write_atomic`]).
+//! Every record is written whole under a temporary name beside it and renamed (`write_atomic`).
 
 use super::runner::{RunOptions, study_hash};
 use super::spec::Study;
@@ -273,9 +273,9 @@ impl Folder {
     }
 
     /// Opens `opts.out` for a run of the study of `marker`, and writes the marker. With
-    /// `--force` what an earlier run left is removed first ([`remove_outputs`]). Refused: a
+    /// `--force` what an earlier run left is removed first (`remove_outputs`). Refused: a
     /// folder with a manifest (a complete result), unless `--resume`; a folder whose marker is
-    /// another study's (or unreadable). Whether finished chunks may be skipped is
+    /// another study's (or not a marker). Whether finished chunks may be skipped is
     /// [`Folder::chunks_to_run`].
     pub fn open_for_run(opts: &RunOptions, marker: &StudyMarker) -> Result<Folder> {
         let folder = Folder::at(&opts.out);
