@@ -2,6 +2,7 @@
 
 pub mod columns;
 pub mod finalize;
+pub mod folder;
 pub mod part_writer;
 pub mod runner;
 pub mod spec;

@@ -227,7 +227,7 @@ pub fn plot_all(out: &Path, format: Format) -> Result<Vec<PathBuf>> {
         },
     )
     .map_err(|e| Error::Domain(e.to_string()))?;
-    let values = manifest["aircraft_text"].as_str().and_then(|t| {
+    let values = manifest.aircraft_text.as_deref().and_then(|t| {
         let mut v = crate::aircraft::Values::parse(t, "aircraft_text").ok()?;
         for f in &study.fixed {
             v.set(f).ok()?;
