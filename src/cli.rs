@@ -4,7 +4,7 @@ use crate::aircraft::{self, Values, spec::Presence};
 use crate::analysis::{self, Analysis, Condition};
 use crate::error::{Error, InputIssue, Result};
 use crate::outputs::outputs;
-use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -83,22 +83,22 @@ pub enum Command {
         shards: Option<u64>,
     },
     /// Summaries of a finished study (tail-sizing map, stability map and boundaries,
-    /// handling-quality envelope, pole migration) as Parquet and CSV in OUT_DIR/summaries/.
+    /// handling-quality envelope, pole migration and events, trim curves, stabilizer trim) as
+    /// Parquet and CSV in OUT_DIR/summaries/.
     Summarize {
         /// Output folder of a finished run (with manifest.json)
         out_dir: PathBuf,
-        /// Only this summary (tail_sizing, stability_map, stability_boundaries, hq_envelope,
-        /// pole_migration, pole_events, trim_curves, stabilizer_trim)
-        #[arg(long)]
-        only: Option<String>,
+        /// Compute only this summary (the others stay as they are)
+        #[arg(long, value_name = "SUMMARY")]
+        only: Option<SummaryName>,
     },
     /// Pictures of the summaries in OUT_DIR/summaries/: scissor plot, stability map, HQ envelope, pole migration, trim and force curves.
     Plot {
         /// Output folder of a summarized run
         out_dir: PathBuf,
-        /// png or svg
-        #[arg(long, default_value = "png")]
-        format: String,
+        /// Picture file format
+        #[arg(long, value_enum, default_value_t = PictureFormat::Png)]
+        format: PictureFormat,
     },
     /// Simulate the nonlinear six-degree-of-freedom model (Eqs. 2.15–2.18) from its trim
     /// with control inputs; writes the time history as Parquet (one column per state, control
@@ -139,9 +139,9 @@ pub enum Command {
         /// Output step (and RK4 step) [s]
         #[arg(long, default_value_t = 0.01)]
         dt: f64,
-        /// rk4 (fixed step dt) or dp (adaptive Dormand–Prince 5(4), output every dt)
-        #[arg(long, default_value = "rk4")]
-        integrator: String,
+        /// Integration method
+        #[arg(long, value_enum, default_value_t = IntegratorName::Rk4)]
+        integrator: IntegratorName,
         /// Relative tolerance of the dp integrator
         #[arg(long, default_value_t = 1e-8)]
         rtol: f64,
@@ -168,6 +168,66 @@ pub enum Command {
         #[arg(long)]
         print: bool,
     },
+}
+
+/// Picture file formats of `plot`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PictureFormat {
+    /// Bitmap, 1100 × 750 pixels
+    Png,
+    /// Vector graphics; the texts are text elements
+    Svg,
+}
+
+impl From<PictureFormat> for crate::plot::Format {
+    fn from(f: PictureFormat) -> Self {
+        match f {
+            PictureFormat::Png => Self::Png,
+            PictureFormat::Svg => Self::Svg,
+        }
+    }
+}
+
+/// The summaries `summarize --only` can compute alone; the names are those of
+/// [`crate::summary::write::SUMMARIES`] (a test keeps the two lists the same).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+#[value(rename_all = "snake_case")]
+pub enum SummaryName {
+    /// Forward and aft CG limits over SH/S (scissor plot)
+    TailSizing,
+    /// Every case at (−Clβ, Cnβ) with spiral and Dutch-roll stability
+    StabilityMap,
+    /// Spiral and Dutch-roll boundaries, root-found along the grid lines
+    StabilityBoundaries,
+    /// Worst handling-quality level, overall and per mode, over two of the study's axes
+    HqEnvelope,
+    /// Exact and approximate poles along the speed axis (else the last numeric axis)
+    PoleMigration,
+    /// Where along that axis a pole goes unstable or stable, or a pair splits or merges
+    PoleEvents,
+    /// Trim elevator angle and stick force over speed for several static margins
+    TrimCurves,
+    /// Stabilizer setting over speed for several elevator angles
+    StabilizerTrim,
+}
+
+impl SummaryName {
+    /// The summary's name, as the files and `--only` spell it.
+    pub fn name(self) -> String {
+        self.to_possible_value()
+            .expect("no variant is skipped")
+            .get_name()
+            .to_string()
+    }
+}
+
+/// Integrators of `simulate`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IntegratorName {
+    /// Classical Runge–Kutta, fixed step --dt
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) with tolerance --rtol, output every --dt
+    Dp,
 }
 
 /// Entry point of the binary: parse, run, print errors, exit code (0 ok, 2 bad input, 1 other).
@@ -269,19 +329,7 @@ pub fn run(cli: Cli) -> Result<()> {
             out,
         }),
         Command::Plot { out_dir, format } => {
-            let f = match format.as_str() {
-                "png" => crate::plot::Format::Png,
-                "svg" => crate::plot::Format::Svg,
-                other => {
-                    return Err(Error::Input(vec![InputIssue {
-                        file: "--format".into(),
-                        line: None,
-                        key: other.into(),
-                        message: "allowed png, svg".into(),
-                    }]));
-                }
-            };
-            for p in crate::summary::pictures::plot_all(&out_dir, f)? {
+            for p in crate::summary::pictures::plot_all(&out_dir, format.into())? {
                 println!("{}", p.display());
             }
             Ok(())
@@ -308,6 +356,7 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Summarize { out_dir, only } => {
+            let only = only.map(SummaryName::name);
             for p in crate::summary::write::summarize(&out_dir, only.as_deref())? {
                 println!("{}", p.display());
             }
@@ -733,7 +782,7 @@ struct SimulateArgs {
     set: Vec<String>,
     duration: f64,
     dt: f64,
-    integrator: String,
+    integrator: IntegratorName,
     rtol: f64,
     out: Option<PathBuf>,
 }
@@ -760,13 +809,9 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
             )),
         }
     }
-    let method = match args.integrator.as_str() {
-        "rk4" => Integrator::Rk4,
-        "dp" => Integrator::DormandPrince { rtol: args.rtol },
-        other => {
-            issues.push(issue("--integrator", other, "allowed rk4, dp".into()));
-            Integrator::Rk4
-        }
+    let method = match args.integrator {
+        IntegratorName::Rk4 => Integrator::Rk4,
+        IntegratorName::Dp => Integrator::DormandPrince { rtol: args.rtol },
     };
     if !(args.dt.is_finite() && args.dt > 0.0) {
         issues.push(issue(
@@ -904,4 +949,28 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         println!("{}", p.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--only` offers exactly the summaries `summarize` computes, by the same names.
+    #[test]
+    fn summary_names_are_the_summaries() {
+        let names: Vec<String> = SummaryName::value_variants()
+            .iter()
+            .map(|s| s.name())
+            .collect();
+        assert_eq!(names, crate::summary::write::SUMMARIES);
+    }
+
+    /// Each picture format is the plot module's format of the same name.
+    #[test]
+    fn picture_formats_are_the_plot_formats() {
+        for f in PictureFormat::value_variants() {
+            let name = f.to_possible_value().unwrap().get_name().to_string();
+            assert_eq!(crate::plot::Format::from(*f).ext(), name);
+        }
+    }
 }

@@ -287,6 +287,46 @@ fn cli_bad_many_problems_reported_together() {
     );
 }
 
+/// An option that takes one of a few words refuses any other, naming the option, the bad
+/// word and the words allowed, before anything is read or written.
+#[test]
+fn cli_bad_choice_of_an_option_lists_the_allowed_values() {
+    let a300 = aircraft_path("a300.toml");
+    for (args, fragments) in [
+        (
+            vec!["plot", "/nonexistent/out", "--format", "gif"],
+            &["'gif'", "--format", "[possible values: png, svg]"][..],
+        ),
+        (
+            vec!["summarize", "/nonexistent/out", "--only", "scissor"],
+            &[
+                "'scissor'",
+                "--only",
+                "[possible values: tail_sizing, stability_map",
+            ][..],
+        ),
+        (
+            vec![
+                "simulate",
+                a300.to_str().unwrap(),
+                "--integrator",
+                "euler",
+                "--out",
+                "/nonexistent/out",
+            ],
+            &["'euler'", "--integrator", "[possible values: rk4, dp]"][..],
+        ),
+    ] {
+        let out = stabsweep(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(out.stdout.is_empty(), "{args:?}: nothing on stdout");
+        for f in fragments {
+            assert!(stderr.contains(f), "{args:?}: expected `{f}` in:\n{stderr}");
+        }
+    }
+}
+
 #[test]
 fn cli_missing_file_is_a_clear_error() {
     let out = stabsweep(&["analyze", "/nonexistent/plane.toml"]);

@@ -214,12 +214,12 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
         }
     }
     assert_eq!(seen, worst.len());
-    // Unknown summary names are refused.
+    // Unknown summary names are refused, with the names allowed.
     let bad = stabsweep(&["summarize", out.to_str().unwrap(), "--only", "scissor"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(
         String::from_utf8_lossy(&bad.stderr)
-            .contains("allowed: tail_sizing, stability_map, stability_boundaries, hq_envelope, pole_migration, pole_events, trim_curves, stabilizer_trim")
+            .contains("[possible values: tail_sizing, stability_map, stability_boundaries, hq_envelope, pole_migration, pole_events, trim_curves, stabilizer_trim]")
     );
 }
 
