@@ -469,17 +469,29 @@ path = "flight.speed"
 linspace = [90.0, 200.0, 70]
 "#;
 
-    fn setup(name: &str) -> (PathBuf, Study, crate::aircraft::Aircraft, String) {
-        let dir =
-            std::env::temp_dir().join(format!("stabsweep-finalize-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+    /// A scratch folder (removed when the test ends, passed or failed), the output folder to
+    /// be made in it, the study and its aircraft.
+    fn setup(
+        name: &str,
+    ) -> (
+        tempfile::TempDir,
+        PathBuf,
+        Study,
+        crate::aircraft::Aircraft,
+        String,
+    ) {
+        let scratch = tempfile::Builder::new()
+            .prefix(&format!("stabsweep-finalize-{name}-"))
+            .tempdir()
+            .unwrap();
+        let dir = scratch.path().join("out");
         let ac_text = std::fs::read_to_string(
             Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/aircraft/a300.toml"),
         )
         .unwrap();
         let study = Study::parse(STUDY, "test").unwrap();
         let ac = crate::aircraft::load_aircraft(&ac_text, "a300", &study.fixed).unwrap();
-        (dir, study, ac, ac_text)
+        (scratch, dir, study, ac, ac_text)
     }
 
     fn shard(dir: &Path, study: &Study, ac: &crate::aircraft::Aircraft, t: &str, i: u64) {
@@ -497,7 +509,7 @@ linspace = [90.0, 200.0, 70]
 
     #[test]
     fn refuses_missing_shard_then_writes_the_manifest_of_a_single_run() {
-        let (dir, study, ac, t) = setup("shards");
+        let (_scratch, dir, study, ac, t) = setup("shards");
         assert_eq!(study.chunk_count(), 5);
         shard(&dir, &study, &ac, &t, 0);
         shard(&dir, &study, &ac, &t, 2);
@@ -549,13 +561,12 @@ linspace = [90.0, 200.0, 70]
         let e = finalize(&dir).unwrap_err().to_string();
         assert!(e.contains("chunk 3 is damaged"), "{e}");
         assert!(e.contains("shard 0/3 incomplete"), "{e}");
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
     fn refuses_a_folder_without_a_run() {
-        let dir =
-            std::env::temp_dir().join(format!("stabsweep-finalize-none-{}", std::process::id()));
+        let scratch = tempfile::tempdir().unwrap();
+        let dir = scratch.path().join("none");
         let e = finalize(&dir).unwrap_err().to_string();
         assert!(e.contains("_study.json"), "{e}");
     }

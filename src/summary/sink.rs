@@ -765,19 +765,20 @@ fn to_arrow(s: &polars::prelude::Series) -> Result<ArrayRef> {
 mod tests {
     use super::*;
 
-    /// An empty folder of this test process.
-    fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("stabsweep-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
+    /// An empty folder for one test, removed when the test ends (passed or failed).
+    fn scratch(name: &str) -> tempfile::TempDir {
+        tempfile::Builder::new()
+            .prefix(&format!("stabsweep-{name}-"))
+            .tempdir()
+            .unwrap()
     }
 
     /// A replaced file is swapped in place and its old version freed, including old versions
     /// a killed process left under another process id.
     #[test]
     fn replace_swaps_the_file_and_frees_old_versions() {
-        let dir = scratch("replace");
+        let scratch = scratch("replace");
+        let dir = scratch.path();
         let (tmp, fin) = (dir.join(".map.csv.tmp"), dir.join("map.csv"));
         std::fs::write(&fin, "old").unwrap();
         std::fs::write(dir.join(".map.csv.replaced.1"), "left by a killed run").unwrap();
@@ -798,7 +799,6 @@ mod tests {
             std::fs::read_to_string(dir.join("other.csv")).unwrap(),
             "first"
         );
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     /// Every float of the CSV reads back as the value written, through runs of repeats, values
@@ -862,7 +862,8 @@ mod tests {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     #[test]
     fn exchange_swaps_two_files() {
-        let dir = scratch("exchange");
+        let scratch = scratch("exchange");
+        let dir = scratch.path();
         let (a, b) = (dir.join("a"), dir.join("b"));
         std::fs::write(&a, "first").unwrap();
         std::fs::write(&b, "second").unwrap();
@@ -871,6 +872,5 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "first");
         assert!(!exchange(&a, &dir.join("missing")));
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "second");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

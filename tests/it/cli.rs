@@ -2,16 +2,6 @@
 //! each kind of bad input (exit code 2, nothing on stdout, no panic).
 
 use crate::common::*;
-use std::path::PathBuf;
-
-/// Writes `text` to a fresh temporary file and returns its path.
-fn temp_file(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("stabsweep-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 /// The A300 file with `[section] key = …` replaced by `new` (whole line) or removed (`new`
 /// empty), whatever its current value.
@@ -45,7 +35,9 @@ fn line_of(text: &str, start: &str) -> usize {
 
 /// Runs `analyze` on a broken file and checks the error names file, line, key and range.
 fn expect_error(case: &str, text: &str, extra: &[&str], fragments: &[&str]) {
-    let path = temp_file(&format!("{case}.toml"), text);
+    let dir = temp_dir("cli", case);
+    let path = dir.join(format!("{case}.toml"));
+    std::fs::write(&path, text).unwrap();
     let p = path.to_str().unwrap();
     let mut args = vec!["analyze", p];
     args.extend_from_slice(extra);

@@ -1,6 +1,6 @@
 //! Shared fixtures.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 pub fn root() -> PathBuf {
@@ -46,12 +46,31 @@ pub fn analyze(ac: &stabsweep::aircraft::Aircraft) -> stabsweep::analysis::Analy
     stabsweep::analysis::analyze(ac, c).unwrap()
 }
 
-/// A fresh temporary folder for one test.
-pub fn temp_dir(group: &str, name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("stabsweep-{group}-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A test's scratch folder: used as a `Path`, removed with everything in it when it goes out
+/// of scope, so when the test ends, passed or failed (a failing test drops it as it unwinds).
+pub struct Scratch(tempfile::TempDir);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+/// A fresh scratch folder for one test, `stabsweep-<group>-<name>-<random>` in the temporary
+/// folder. Keep it alive as long as the test uses the files in it.
+pub fn temp_dir(group: &str, name: &str) -> Scratch {
+    let d = tempfile::Builder::new()
+        .prefix(&format!("stabsweep-{group}-{name}-"))
+        .tempdir()
+        .unwrap_or_else(|e| panic!("scratch folder for {group}/{name}: {e}"));
+    Scratch(d)
 }
 
 /// Every finished Parquet part file below `dir` (temporary `.part-…` files are skipped).

@@ -21,8 +21,9 @@ const PICTURES: &[&str] = &[
 const AIRCRAFT: &str = "Airbus A300B4 (class)";
 
 /// Writes the A300 study over altitude × speed (with `fixed` overrides) and runs it (which
-/// summarizes and draws the PNG pictures); returns the output folder and what `run` printed.
-fn envelope_study(name: &str, fixed: &str) -> (PathBuf, String) {
+/// summarizes and draws the PNG pictures); returns the scratch folder (the output lives as
+/// long as it does), the output folder in it and what `run` printed.
+fn envelope_study(name: &str, fixed: &str) -> (Scratch, PathBuf, String) {
     let dir = temp_dir("pictures", name);
     std::fs::write(dir.join("a300.toml"), aircraft_text("a300.toml")).unwrap();
     let study = dir.join("s.toml");
@@ -37,7 +38,7 @@ fn envelope_study(name: &str, fixed: &str) -> (PathBuf, String) {
     .unwrap();
     let out = dir.join("out");
     let printed = crate::common::run_study(&study, &out, &[]);
-    (out, printed)
+    (dir, out, printed)
 }
 
 fn plot_svg(out: &Path) -> String {
@@ -89,7 +90,7 @@ fn empty_summary(out: &Path, name: &str) {
 
 #[test]
 fn cli_every_summary_has_a_picture_in_png_and_svg() {
-    let (out, printed_png) = envelope_study("all", "");
+    let (_dir, out, printed_png) = envelope_study("all", "");
     let printed_svg = plot_svg(&out);
     for name in PICTURES {
         for (ext, printed) in [("png", &printed_png), ("svg", &printed_svg)] {
@@ -233,7 +234,7 @@ fn cli_every_summary_has_a_picture_in_png_and_svg() {
 /// along the first line: the picture marks and labels every event of `pole_events` there.
 #[test]
 fn cli_pole_events_are_marked_and_labelled() {
-    let (out, _) = envelope_study("events", "[fixed]\n\"cg.x_over_mac\" = 0.5\n");
+    let (_dir, out, _) = envelope_study("events", "[fixed]\n\"cg.x_over_mac\" = 0.5\n");
     plot_svg(&out);
     let text = svg(&out, "pole_migration_longitudinal");
     let mut events = 0;
@@ -269,7 +270,7 @@ fn cli_pole_events_are_marked_and_labelled() {
 
 #[test]
 fn cli_empty_or_missing_summary_gives_no_picture() {
-    let (out, _) = envelope_study("empty", "");
+    let (_dir, out, _) = envelope_study("empty", "");
     for e in ["png", "svg"] {
         for name in PICTURES {
             let _ = std::fs::remove_file(picture(&out, name, e));

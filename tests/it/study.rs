@@ -5,7 +5,7 @@ use crate::common::*;
 use arrow_array::{Array, Float64Array, StringArray, UInt64Array};
 use std::path::{Path, PathBuf};
 
-fn temp_dir(name: &str) -> PathBuf {
+fn temp_dir(name: &str) -> Scratch {
     crate::common::temp_dir("study", name)
 }
 

@@ -3,9 +3,9 @@
 use crate::common::*;
 use arrow_array::{Array, Float64Array};
 use std::collections::{BTreeMap, HashMap};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn temp_dir(name: &str) -> PathBuf {
+fn temp_dir(name: &str) -> Scratch {
     let d = crate::common::temp_dir("summary", name);
     std::fs::create_dir_all(d.join("aircraft")).unwrap();
     std::fs::write(d.join("aircraft/a300.toml"), aircraft_text("a300.toml")).unwrap();
