@@ -3,9 +3,9 @@
 use crate::common::*;
 use arrow_array::{Array, Float64Array};
 use std::collections::{BTreeMap, HashMap};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn temp_dir(name: &str) -> PathBuf {
+fn temp_dir(name: &str) -> Scratch {
     let d = crate::common::temp_dir("summary", name);
     std::fs::create_dir_all(d.join("aircraft")).unwrap();
     std::fs::write(d.join("aircraft/a300.toml"), aircraft_text("a300.toml")).unwrap();
@@ -214,12 +214,12 @@ fn tail_sizing_map_matches_brute_force_and_closed_forms() {
         }
     }
     assert_eq!(seen, worst.len());
-    // Unknown summary names are refused.
+    // Unknown summary names are refused, with the names allowed.
     let bad = stabsweep(&["summarize", out.to_str().unwrap(), "--only", "scissor"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(
         String::from_utf8_lossy(&bad.stderr)
-            .contains("allowed: tail_sizing, stability_map, stability_boundaries, hq_envelope, pole_migration, pole_events, trim_curves, stabilizer_trim")
+            .contains("[possible values: tail_sizing, stability_map, stability_boundaries, hq_envelope, pole_migration, pole_events, trim_curves, stabilizer_trim]")
     );
 }
 
