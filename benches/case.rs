@@ -79,12 +79,14 @@ fn analyze_into_record(b: Bencher) {
     let ac = a300();
     let pf = Planform::of(&ac);
     let mut record = Analysis::default();
+    let mut memo = stabsweep::memo::Memo::new();
     b.bench_local(|| {
         analyze_into(
             black_box(&ac),
             black_box(&pf),
             black_box(COND),
             false,
+            &mut memo,
             &mut record,
         )
         .is_ok()

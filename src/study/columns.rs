@@ -312,6 +312,8 @@ pub struct Rows {
         BooleanBuilder,
     )>,
     texts: Vec<(TextOf, TextColumn)>,
+    /// The level reasons' texts, remembered by what decides them.
+    reason_texts: crate::memo::ReasonTexts,
     slots: Vec<Slot>,
     /// Rows per batch: the builders are made again at this capacity after each batch.
     capacity: usize,
@@ -383,6 +385,7 @@ impl Rows {
             levels: Vec::new(),
             bools: Vec::new(),
             texts: Vec::new(),
+            reason_texts: crate::memo::ReasonTexts::new(),
             slots: vec![Slot::CaseId, Slot::Status, Slot::Reason],
             capacity,
         };
@@ -512,6 +515,7 @@ impl Rows {
                 for (f, b) in &mut self.bools {
                     b.append_value(f(a));
                 }
+                let reason_texts = &mut self.reason_texts;
                 for (f, b) in &mut self.texts {
                     match f {
                         TextOf::Word(f) => b.push_static(f(a)),
@@ -527,9 +531,7 @@ impl Rows {
                         }),
                         TextOf::Reason(f) => match f(a) {
                             Some(r) => match r.text_key() {
-                                Some(key) => {
-                                    b.push_keyed(key, |s| crate::memo::keyed_reason_text(r, key, s))
-                                }
+                                Some(key) => b.push_keyed(key, |s| reason_texts.keyed(r, key, s)),
                                 None => b.push_with(|s| r.put(s)),
                             },
                             None => b.push_static(crate::dynamic_analysis::NOT_RATED),

@@ -12,8 +12,9 @@ use super::folder::{ChunkRecord, Folder, Manifest, Shards, StudyMarker};
 use super::spec::Study;
 use crate::aircraft::Aircraft;
 use crate::aircraft::setter::AxisValue;
-use crate::analysis::{Analysis, Condition, Failure, Verdict};
+use crate::analysis::{Analysis, Condition, Failure, Status, Verdict};
 use crate::error::{Error, Result};
+use crate::memo::Memo;
 use crate::study::part_writer::PartWriter;
 use parquet::basic::{Compression, Encoding, ZstdLevel};
 use parquet::file::metadata::KeyValue;
@@ -103,8 +104,16 @@ pub fn study_hash(study_text: &str, aircraft_text: &str) -> String {
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// The statuses a case can have.
-pub const STATUSES: [&str; 5] = ["ok", "no_trim", "unstable", "out_of_range", "error"];
+/// The statuses a case can have ([`Status::as_str`]).
+pub const STATUSES: [&str; 5] = {
+    let mut words = [""; 5];
+    let mut i = 0;
+    while i < words.len() {
+        words[i] = Status::ALL[i].as_str();
+        i += 1;
+    }
+    words
+};
 
 /// Evaluates one case on a working copy of the aircraft (every axis is set on every case):
 /// its results and what the analysis decided of it.
@@ -116,14 +125,25 @@ pub fn evaluate(
 ) -> std::result::Result<(Analysis, Verdict), Failure> {
     let mut planform = crate::analysis::Planform::of(work);
     let mut out = Analysis::default();
-    let verdict = evaluate_with(study, work, &mut planform, case_id, idx, true, &mut out)?;
+    let memo = &mut Memo::new();
+    let verdict = evaluate_with(
+        study,
+        work,
+        &mut planform,
+        case_id,
+        idx,
+        true,
+        memo,
+        &mut out,
+    )?;
     Ok((out, verdict))
 }
 
 /// As [`evaluate`]; `warnings = false` skips the warning texts (the runner asks for them only
 /// when the `warnings` column is written). `planform` is the working copy's geometry-only part
-/// of the analysis, taken again only when the case changes it; the result is written into
-/// `out`.
+/// of the analysis, taken again only when the case changes it; `memo` the worker's memos; the
+/// result is written into `out`.
+#[allow(clippy::too_many_arguments)]
 pub fn evaluate_with(
     study: &Study,
     work: &mut Aircraft,
@@ -131,12 +151,13 @@ pub fn evaluate_with(
     case_id: u64,
     idx: &mut [usize],
     warnings: bool,
+    memo: &mut Memo,
     out: &mut Analysis,
 ) -> std::result::Result<Verdict, Failure> {
     study.indices(case_id, idx);
     study.apply_case(work, idx, None).map_err(Failure::Failed)?;
     planform.update(work);
-    analyze_case(work, planform, warnings, out)
+    analyze_case(work, planform, warnings, memo, out)
 }
 
 /// Analyses the case `work` holds, at its speed and altitude, on its planform (up to date).
@@ -144,13 +165,14 @@ fn analyze_case(
     work: &Aircraft,
     planform: &crate::analysis::Planform,
     warnings: bool,
+    memo: &mut Memo,
     out: &mut Analysis,
 ) -> std::result::Result<Verdict, Failure> {
     let cond = Condition {
         speed: work.flight.speed,
         altitude: work.flight.altitude,
     };
-    crate::analysis::analyze_into(work, planform, cond, warnings, out)
+    crate::analysis::analyze_into(work, planform, cond, warnings, memo, out)
 }
 
 /// Per axis, whether one of its values changes the base aircraft's [`Planform`] (each tried
@@ -186,6 +208,8 @@ struct CaseWorker {
     held: Option<u64>,
     /// [`planform_axes`].
     planform_axes: Vec<bool>,
+    /// The memos of this worker's analyses.
+    memo: Memo,
 }
 
 impl CaseWorker {
@@ -198,6 +222,7 @@ impl CaseWorker {
             idx: vec![0; study.axes.len()],
             prev: vec![0; study.axes.len()],
             held: None,
+            memo: Memo::new(),
         }
     }
 
@@ -231,15 +256,19 @@ impl CaseWorker {
     }
 
     /// Analyses the case set ([`CaseWorker::set_case`]) into `out`.
-    fn analyze(&self, warnings: bool, out: &mut Analysis) -> std::result::Result<Verdict, Failure> {
-        analyze_case(&self.work, &self.planform, warnings, out)
+    fn analyze(
+        &mut self,
+        warnings: bool,
+        out: &mut Analysis,
+    ) -> std::result::Result<Verdict, Failure> {
+        analyze_case(&self.work, &self.planform, warnings, &mut self.memo, out)
     }
 
     /// Analyses case `case` into `rows`' next record ([`Rows::record`]) and adds its row,
     /// its inputs set already (`set`: what [`CaseWorker::set_case`] returned); returns its
     /// status.
     fn collect<'s>(
-        &self,
+        &mut self,
         study: &'s Study,
         case: u64,
         set: std::result::Result<(), Failure>,

@@ -376,7 +376,9 @@ fn record_carried_across_cases_equals_a_fresh_one() {
         ("cessna172.toml", &["cg.x_over_mac=0.1"], 35.0, 0.0),
         ("a300.toml", &[], 120.0, 0.0),
     ];
+    // The record and the memos are carried from case to case, as a study's worker carries them.
     let mut record = Analysis::default();
+    let mut memo = stabsweep::memo::Memo::new();
     for (file, sets, speed, altitude) in cases {
         let ac = load(&aircraft_text(file), sets);
         let cond = Condition {
@@ -384,7 +386,7 @@ fn record_carried_across_cases_equals_a_fresh_one() {
             altitude: *altitude,
         };
         let fresh = analyze_at(&ac, cond);
-        let carried = analyze_into(&ac, &Planform::of(&ac), cond, true, &mut record);
+        let carried = analyze_into(&ac, &Planform::of(&ac), cond, true, &mut memo, &mut record);
         match fresh {
             Ok(fresh) => {
                 assert!(carried.is_ok(), "{file} {sets:?} at {speed} m/s");

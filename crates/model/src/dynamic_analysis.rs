@@ -4,6 +4,7 @@
 
 use crate::aircraft::{AircraftClass, InertiaForm};
 use crate::handling::{self, Category, Rating};
+use crate::memo::Memo;
 use crate::outputs::{self, Column, Group, Marks, Output, OutputKind, Read, Record};
 use crate::physics::dynamics::{Angle, LateralInputs, LinearModel, LongitudinalInputs};
 use crate::physics::eigen;
@@ -290,9 +291,14 @@ impl Basis {
 }
 
 /// The two linear-model input sets of an aircraft at a basis.
-// Inlined into each case's analysis: its result is built in place (README, Performance).
-#[inline(always)]
 pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
+    inputs_with(ac, b, &mut Memo::new())
+}
+
+/// As [`inputs`], the aircraft's constant angles taken from the worker's `memo`.
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
+#[inline(always)]
+pub fn inputs_with(ac: &crate::aircraft::Aircraft, b: &Basis, memo: &mut Memo) -> DynamicsInputs {
     DynamicsInputs {
         long: LongitudinalInputs {
             rho: b.rho,
@@ -302,9 +308,7 @@ pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
             s: ac.wing.area,
             l_mu: ac.wing.mac,
             climb: b.climb,
-            thrust_line: b
-                .alpha_tr
-                .plus(crate::memo::angle(ac.propulsion.thrust_angle)),
+            thrust_line: b.alpha_tr.plus(memo.angle(ac.propulsion.thrust_angle)),
             r_t: ac.propulsion.z_thrust,
             // A negative trim thrust (steep descent) is reported as no trim; the thrust–speed
             // coupling of the linear model uses idle thrust then, not a reversed one.
@@ -327,7 +331,7 @@ pub fn inputs(ac: &crate::aircraft::Aircraft, b: &Basis) -> DynamicsInputs {
             cd_v: b.cd_v,
             cm_v: b.cm_v,
         },
-        lat: lateral_inputs(ac, b.rho, b.v, b.alpha_tr, b.climb, b.lat),
+        lat: lateral_inputs(ac, b.rho, b.v, b.alpha_tr, b.climb, b.lat, memo),
         category: ac.category,
         class: ac.class,
     }
@@ -342,6 +346,7 @@ pub fn lateral_inputs(
     alpha_tr: Angle,
     climb: crate::physics::dynamics::Climb,
     d: crate::physics::lateral::LateralDerivatives,
+    memo: &mut Memo,
 ) -> LateralInputs {
     LateralInputs {
         rho,
@@ -349,7 +354,7 @@ pub fn lateral_inputs(
         mass: ac.mass.mass,
         s: ac.wing.area,
         half_span: ac.half_span(),
-        inertia: lateral_inertia(ac, alpha_tr),
+        inertia: lateral_inertia(ac, alpha_tr, memo),
         // Θ0 = γ0 + αTr (Eq. 4.2): Φ is the bank of the frame aligned with the zero-lift
         // line; the inertia and body-axis derivatives are rotated by αTr + ι separately.
         theta0: climb.plus(alpha_tr),
@@ -452,6 +457,7 @@ pub fn dynamics_into(inp: &DynamicsInputs, out: &mut DynamicsColumns) -> Option<
 pub fn lateral_inertia(
     ac: &crate::aircraft::Aircraft,
     alpha_tr: Angle,
+    memo: &mut Memo,
 ) -> crate::physics::dynamics::LateralInertia {
     use crate::aircraft::InertiaAxes;
     use crate::physics::dynamics::LateralInertia;
@@ -465,9 +471,7 @@ pub fn lateral_inertia(
         (InertiaForm::SmallAngle, _) => LateralInertia { ixz: 0.0, ..given },
         (InertiaForm::Stability, InertiaAxes::Stability) => given,
         // Body or principal axes at ι above the zero-lift line: rotate by αTr + ι.
-        (InertiaForm::Stability, _) => {
-            given.rotated(alpha_tr.plus(crate::memo::angle(ac.mass.axes_angle)))
-        }
+        (InertiaForm::Stability, _) => given.rotated(alpha_tr.plus(memo.angle(ac.mass.axes_angle))),
     }
 }
 

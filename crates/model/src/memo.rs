@@ -1,23 +1,23 @@
-//! Per-thread memos of pure functions whose inputs the cases of a study share: one altitude
-//! for every speed, CG position and tail size of a grid; one speed for every CG position and
-//! tail size. A hit returns the value the function returned for the same input bits, so the
-//! results are the same bit for bit, whatever the order, the thread or the sharding of the
-//! cases; only the time changes (the power functions were 3 % of a case, perf).
+//! Memos of pure functions whose inputs the cases of a study share: one altitude for every
+//! speed, CG position and tail size of a grid; one speed for every CG position and tail size.
+//! A hit returns the value the function returned for the same input bits, so the results are
+//! the same bit for bit, whatever the order, the thread or the sharding of the cases; only the
+//! time changes (the power functions were 3 % of a case, perf).
 //!
 //! The aerodynamics at a case's three Mach numbers are remembered by planform and Mach number:
 //! one speed and altitude for every CG position and tail size of a grid; with them the minimal
 //! tail of the scissor plot, which depends on neither.
 //!
-//! The level reasons' texts are remembered the same way, by what decides them.
-//!
-//! The physics modules stay free of state: the memos sit here, between them and the analysis.
+//! A [`Memo`] is owned by whoever analyses case after case (a study's worker) and passed to
+//! [`crate::analysis::analyze_into`]; the one-off entry points make a fresh one. The level
+//! reasons' texts are remembered the same way by the collector of a results table
+//! ([`ReasonTexts`]). The physics modules stay free of state.
 
 use crate::analysis::Aero;
 use crate::handling::{Reason, ReasonKey};
 use crate::physics::atmosphere::{self, Atmosphere};
 use crate::physics::dynamics::Angle;
 use crate::physics::tail_sizing::Scissor;
-use std::cell::Cell;
 
 /// Entries of the `powf` memo (direct-mapped): a study's speeds, each paired with its two
 /// exponents, fit without evicting each other for grids of up to a few hundred speeds.
@@ -39,50 +39,9 @@ const EMPTY: PowEntry = PowEntry {
     valid: false,
 };
 
-thread_local! {
-    static ISA: Cell<Option<(u64, Atmosphere)>> = const { Cell::new(None) };
-    static POW: [Cell<PowEntry>; POW_SLOTS] = const { [const { Cell::new(EMPTY) }; POW_SLOTS] };
-}
-
-/// [`atmosphere::isa`] at geopotential altitude `h` [m], remembered for the last altitude of
-/// this thread (errors are not remembered: they end the case).
-pub fn isa(h: f64) -> Result<Atmosphere, String> {
-    let key = h.to_bits();
-    if let Some((k, atm)) = ISA.get()
-        && k == key
-    {
-        return Ok(atm);
-    }
-    let atm = atmosphere::isa(h)?;
-    ISA.set(Some((key, atm)));
-    Ok(atm)
-}
-
-/// `base.powf(exponent)`, remembered in a small direct-mapped table of this thread.
-pub fn powf(base: f64, exponent: f64) -> f64 {
-    let (b, e) = (base.to_bits(), exponent.to_bits());
-    // Fibonacci hashing of both keys: neighbouring speeds fall into different slots.
-    let slot = (b ^ e.rotate_left(29)).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - 9);
-    POW.with(|table| {
-        let cell = &table[slot as usize];
-        let entry = cell.get();
-        if entry.valid && entry.base == b && entry.exponent == e {
-            return entry.value;
-        }
-        let value = base.powf(exponent);
-        cell.set(PowEntry {
-            base: b,
-            exponent: e,
-            value,
-            valid: true,
-        });
-        value
-    })
-}
-
 /// Entries the aerodynamics memo holds before it starts afresh: a study's speeds times its
 /// altitudes for one planform. 896 fill 1,024 buckets of the table (at its load factor of 7/8)
-/// of 450 bytes each: under half a megabyte a thread.
+/// of 450 bytes each: under half a megabyte a worker.
 const AERO_ENTRIES: usize = 896;
 
 /// One entry of the aerodynamics memo: the aerodynamics, and the minimal tail last taken with
@@ -92,134 +51,191 @@ struct AeroEntry {
     min_tail: MinTail,
 }
 
-/// The minimal tail last taken with an entry's aerodynamics ([`min_sh_over_s`]), by the bits
-/// of its scissor inputs and CG range; handed out by [`aero_at`] with the aerodynamics, so that
-/// a hit takes one lookup for both.
+/// The minimal tail last taken with an entry's aerodynamics ([`Memo::min_sh_over_s`]), by the
+/// bits of its scissor inputs and CG range; handed out by [`Memo::aero_at`] with the
+/// aerodynamics, so that a hit takes one lookup for both.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MinTail(Option<([u64; 12], Option<f64>)>);
 
-thread_local! {
-    static AERO: std::cell::RefCell<hashbrown::HashMap<(u64, u64), AeroEntry>> =
-        std::cell::RefCell::new(hashbrown::HashMap::new());
+/// Entries of the angle memo (direct-mapped): an aircraft's few constant angles.
+const ANGLE_SLOTS: usize = 8;
+
+/// The memos of one worker's analyses.
+pub struct Memo {
+    isa: Option<(u64, Atmosphere)>,
+    /// [`POW_SLOTS`] entries, made at the first call.
+    pow: Vec<PowEntry>,
+    aero: hashbrown::HashMap<(u64, u64), AeroEntry>,
+    angles: [Option<Angle>; ANGLE_SLOTS],
 }
 
-/// `take()`, the aerodynamics at Mach `mach` and its two neighbours on the planform `planform`
-/// (its id: the planform holds every other input), remembered per thread. The nine lift
-/// slopes (wing, tail and fin) and three Mach-table lookups of a case's three Mach numbers were
-/// 6 % of a default-columns run's instructions, and a grid repeats its Mach numbers for every
-/// CG position and tail size.
-pub fn aero_at(planform: u64, mach: f64, take: impl FnOnce() -> [Aero; 3]) -> ([Aero; 3], MinTail) {
-    let key = (planform, mach.to_bits());
-    AERO.with_borrow_mut(|table| {
-        if let Some(entry) = table.get(&key) {
+impl Default for Memo {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Memo {
+    /// Empty memos (nothing is allocated until a first call needs it).
+    pub fn new() -> Memo {
+        Memo {
+            isa: None,
+            pow: Vec::new(),
+            aero: hashbrown::HashMap::new(),
+            angles: [None; ANGLE_SLOTS],
+        }
+    }
+
+    /// [`atmosphere::isa`] at geopotential altitude `h` [m], remembered for the last altitude
+    /// (errors are not remembered: they end the case).
+    pub fn isa(&mut self, h: f64) -> Result<Atmosphere, String> {
+        let key = h.to_bits();
+        if let Some((k, atm)) = self.isa
+            && k == key
+        {
+            return Ok(atm);
+        }
+        let atm = atmosphere::isa(h)?;
+        self.isa = Some((key, atm));
+        Ok(atm)
+    }
+
+    /// `base.powf(exponent)`, remembered in a small direct-mapped table.
+    pub fn powf(&mut self, base: f64, exponent: f64) -> f64 {
+        let (b, e) = (base.to_bits(), exponent.to_bits());
+        // Fibonacci hashing of both keys: neighbouring speeds fall into different slots.
+        let slot = (b ^ e.rotate_left(29)).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - 9);
+        if self.pow.is_empty() {
+            self.pow = vec![EMPTY; POW_SLOTS];
+        }
+        let entry = &mut self.pow[slot as usize];
+        if entry.valid && entry.base == b && entry.exponent == e {
+            return entry.value;
+        }
+        let value = base.powf(exponent);
+        *entry = PowEntry {
+            base: b,
+            exponent: e,
+            value,
+            valid: true,
+        };
+        value
+    }
+
+    /// `take()`, the aerodynamics at Mach `mach` and its two neighbours on the planform
+    /// `planform` (its id: the planform holds every other input), remembered. The nine lift
+    /// slopes (wing, tail and fin) and three Mach-table lookups of a case's three Mach numbers
+    /// were 6 % of a default-columns run's instructions, and a grid repeats its Mach numbers
+    /// for every CG position and tail size.
+    pub fn aero_at(
+        &mut self,
+        planform: u64,
+        mach: f64,
+        take: impl FnOnce() -> [Aero; 3],
+    ) -> ([Aero; 3], MinTail) {
+        let key = (planform, mach.to_bits());
+        if let Some(entry) = self.aero.get(&key) {
             return (entry.aero, entry.min_tail);
         }
-        if table.len() >= AERO_ENTRIES {
-            table.clear();
+        if self.aero.len() >= AERO_ENTRIES {
+            self.aero.clear();
         }
         let aero = take();
         let min_tail = MinTail::default();
-        table.insert(key, AeroEntry { aero, min_tail });
+        self.aero.insert(key, AeroEntry { aero, min_tail });
         (aero, min_tail)
-    })
-}
-
-/// [`Scissor::min_sh_over_s`] of `sc` and `cg_range`, remembered with the aerodynamics of
-/// [`aero_at`]`(planform, mach)` that `sc` was made from (224 instructions a case, 1.7 %):
-/// `kept` is what that call handed out. Every input (with the tail arm and dynamic-pressure
-/// ratio, CLmax and Cm0 with flaps, the requirements) is compared bit for bit with those it
-/// was taken with, so a study that varies them takes it again.
-pub fn min_sh_over_s(
-    kept: MinTail,
-    (planform, mach): (u64, f64),
-    sc: &Scissor,
-    cg_range: f64,
-) -> Option<f64> {
-    let inputs = [
-        sc.cl_alpha_wf,
-        sc.cl_alpha_h,
-        sc.downwash_gradient,
-        sc.q_ratio,
-        sc.r_h_star,
-        sc.l_mu,
-        sc.x_lwf,
-        sc.min_static_margin,
-        sc.cm0_wf_high_lift,
-        sc.cl_wf_max,
-        sc.cl_h_min,
-        cg_range,
-    ]
-    .map(f64::to_bits);
-    // Word by word, without a call to `bcmp`.
-    if let MinTail(Some((bits, value))) = kept
-        && bits.iter().zip(&inputs).fold(0, |d, (a, b)| d | (a ^ b)) == 0
-    {
-        return value;
     }
-    let value = sc.min_sh_over_s(cg_range);
-    AERO.with_borrow_mut(|table| {
-        if let Some(entry) = table.get_mut(&(planform, mach.to_bits())) {
+
+    /// [`Scissor::min_sh_over_s`] of `sc` and `cg_range`, remembered with the aerodynamics of
+    /// [`Memo::aero_at`]`(planform, mach)` that `sc` was made from (224 instructions a case,
+    /// 1.7 %): `kept` is what that call handed out. Every input (with the tail arm and
+    /// dynamic-pressure ratio, CLmax and Cm0 with flaps, the requirements) is compared bit for
+    /// bit with those it was taken with, so a study that varies them takes it again.
+    pub fn min_sh_over_s(
+        &mut self,
+        kept: MinTail,
+        (planform, mach): (u64, f64),
+        sc: &Scissor,
+        cg_range: f64,
+    ) -> Option<f64> {
+        let inputs = [
+            sc.cl_alpha_wf,
+            sc.cl_alpha_h,
+            sc.downwash_gradient,
+            sc.q_ratio,
+            sc.r_h_star,
+            sc.l_mu,
+            sc.x_lwf,
+            sc.min_static_margin,
+            sc.cm0_wf_high_lift,
+            sc.cl_wf_max,
+            sc.cl_h_min,
+            cg_range,
+        ]
+        .map(f64::to_bits);
+        // Word by word, without a call to `bcmp`.
+        if let MinTail(Some((bits, value))) = kept
+            && bits.iter().zip(&inputs).fold(0, |d, (a, b)| d | (a ^ b)) == 0
+        {
+            return value;
+        }
+        let value = sc.min_sh_over_s(cg_range);
+        if let Some(entry) = self.aero.get_mut(&(planform, mach.to_bits())) {
             entry.min_tail = MinTail(Some((inputs, value)));
         }
-    });
-    value
-}
+        value
+    }
 
-/// Entries of the angle memo (direct-mapped, per thread): an aircraft's few constant angles.
-const ANGLE_SLOTS: usize = 8;
-
-thread_local! {
-    static ANGLES: [Cell<Option<Angle>>; ANGLE_SLOTS] =
-        const { [const { Cell::new(None) }; ANGLE_SLOTS] };
-}
-
-/// [`Angle::new`] of `rad`, remembered per thread: the thrust angle σ and the inertia axes'
-/// angle ι of an aircraft, added to each case's trim angle (a sine and cosine a case each).
-pub fn angle(rad: f64) -> Angle {
-    let bits = rad.to_bits();
-    let slot =
-        (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - ANGLE_SLOTS.trailing_zeros())) as usize;
-    ANGLES.with(|table| {
-        let cell = &table[slot];
-        match cell.get() {
+    /// [`Angle::new`] of `rad`, remembered: the thrust angle σ and the inertia axes' angle ι
+    /// of an aircraft, added to each case's trim angle (a sine and cosine a case each).
+    pub fn angle(&mut self, rad: f64) -> Angle {
+        let bits = rad.to_bits();
+        let slot = (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - ANGLE_SLOTS.trailing_zeros()))
+            as usize;
+        match self.angles[slot] {
             Some(a) if a.rad.to_bits() == bits => a,
             _ => {
                 let a = Angle::new(rad);
-                cell.set(Some(a));
+                self.angles[slot] = Some(a);
                 a
             }
         }
-    })
-}
-
-/// Entries of the reason-text memo (direct-mapped, per thread): the distinct texts of a
-/// results file's five level-reason columns within a few hundred neighbouring cases.
-const REASON_SLOTS: usize = 1024;
-
-thread_local! {
-    static REASONS: std::cell::RefCell<Vec<Option<(ReasonKey, String)>>> =
-        const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// Appends `reason`'s text (its `Display`) to `out`, remembered per thread by its
-/// [`Reason::text_key`]: formatting the five level reasons of a row with every column was a
-/// tenth of such a run (perf), and neighbouring cases mostly repeat them.
-pub fn reason_text(reason: &Reason, out: &mut String) {
-    match reason.text_key() {
-        Some(key) => keyed_reason_text(reason, key, out),
-        None => reason.put(out),
     }
 }
 
-/// [`reason_text`] of a reason whose [`Reason::text_key`] is `key`, already taken.
-pub fn keyed_reason_text(reason: &Reason, key: ReasonKey, out: &mut String) {
-    let hash = crate::handling::reason_key_hash(&key);
-    let slot = (hash >> (64 - REASON_SLOTS.trailing_zeros())) as usize;
-    REASONS.with_borrow_mut(|table| {
-        if table.is_empty() {
-            table.resize(REASON_SLOTS, None);
+/// Entries of the reason-text memo (direct-mapped): the distinct texts of a results file's
+/// five level-reason columns within a few hundred neighbouring cases.
+const REASON_SLOTS: usize = 1024;
+
+/// The level reasons' texts, remembered by what decides them ([`Reason::text_key`]):
+/// formatting the five level reasons of a row with every column was a tenth of such a run
+/// (perf), and neighbouring cases mostly repeat them. Owned by a results table's collector.
+#[derive(Default)]
+pub struct ReasonTexts {
+    table: Vec<Option<(ReasonKey, String)>>,
+}
+
+impl ReasonTexts {
+    pub fn new() -> ReasonTexts {
+        ReasonTexts::default()
+    }
+
+    /// Appends `reason`'s text (its `Display`) to `out`.
+    pub fn text(&mut self, reason: &Reason, out: &mut String) {
+        match reason.text_key() {
+            Some(key) => self.keyed(reason, key, out),
+            None => reason.put(out),
         }
-        match &mut table[slot] {
+    }
+
+    /// [`ReasonTexts::text`] of a reason whose [`Reason::text_key`] is `key`, already taken.
+    pub fn keyed(&mut self, reason: &Reason, key: ReasonKey, out: &mut String) {
+        let hash = crate::handling::reason_key_hash(&key);
+        let slot = (hash >> (64 - REASON_SLOTS.trailing_zeros())) as usize;
+        if self.table.is_empty() {
+            self.table.resize(REASON_SLOTS, None);
+        }
+        match &mut self.table[slot] {
             Some((k, text)) if crate::handling::same_reason_key(k, &key) => out.push_str(text),
             entry => {
                 let start = out.len();
@@ -235,7 +251,7 @@ pub fn keyed_reason_text(reason: &Reason, key: ReasonKey, out: &mut String) {
                 }
             }
         }
-    });
+    }
 }
 
 #[cfg(test)]
@@ -256,10 +272,12 @@ mod tests {
             f64::NAN,
         ];
         let exponents = [0.0, -0.3, 0.75, 1.5, f64::INFINITY];
+        let mut memo = Memo::new();
+        let mut texts = ReasonTexts::new();
         for round in 0..3 {
             for &b in &bases {
                 for &e in &exponents {
-                    let (got, want) = (powf(b, e), b.powf(e));
+                    let (got, want) = (memo.powf(b, e), b.powf(e));
                     assert_eq!(got.to_bits(), want.to_bits(), "{b}^{e}, round {round}");
                 }
             }
@@ -267,14 +285,14 @@ mod tests {
         for round in 0..2 {
             for k in -40..40 {
                 let rad = 0.0123 * f64::from(k);
-                assert_eq!(angle(rad), Angle::new(rad), "{rad}, round {round}");
+                assert_eq!(memo.angle(rad), Angle::new(rad), "{rad}, round {round}");
             }
-            assert_eq!(angle(-0.0).rad.to_bits(), (-0.0f64).to_bits());
+            assert_eq!(memo.angle(-0.0).rad.to_bits(), (-0.0f64).to_bits());
         }
         for h in [0.0, 11_000.0, 0.0, 5_000.5, 5_000.5, -300.0] {
-            assert_eq!(isa(h), atmosphere::isa(h));
+            assert_eq!(memo.isa(h), atmosphere::isa(h));
         }
-        assert!(isa(1e9).is_err());
+        assert!(memo.isa(1e9).is_err());
         // Reason texts: every relation, values that share thousandths, values the fast path
         // leaves to `core::fmt` (halves, NaN, 10⁶), and enough of them to evict entries.
         use crate::handling::Relation;
@@ -305,7 +323,7 @@ mod tests {
                                 source,
                             };
                             let mut got = String::from("previous text; ");
-                            reason_text(&reason, &mut got);
+                            texts.text(&reason, &mut got);
                             let want = format!("previous text; {reason}");
                             assert_eq!(got, want, "round {round}");
                         }
@@ -317,7 +335,7 @@ mod tests {
         for k in 0..5_000 {
             let v = 50.0 + 0.037 * k as f64;
             assert_eq!(
-                powf(v / 100.0, -0.3).to_bits(),
+                memo.powf(v / 100.0, -0.3).to_bits(),
                 (v / 100.0).powf(-0.3).to_bits()
             );
         }

@@ -9,6 +9,7 @@
 //! and computing it in [`analyze_into`].
 
 use crate::aircraft::{Aircraft, Fuselage, FuselageShape, MachEffects};
+use crate::memo::Memo;
 use crate::outputs::record;
 
 mod checks;
@@ -318,7 +319,7 @@ impl PlanformScalars {
 ///
 /// It also holds the low-speed aerodynamics of wing, tail and fin, so that the aerodynamics at
 /// a Mach number depend on the planform and the Mach number alone: a case's three Mach numbers
-/// (its own and the two of ∂Cm/∂V) are looked up in [`crate::memo::aero_at`] by the
+/// (its own and the two of ∂Cm/∂V) are looked up in [`Memo::aero_at`] by the
 /// planform's `id` instead of being taken again for every CG position and tail size.
 ///
 /// Two planforms are equal when their inputs are (everything else follows from them).
@@ -551,11 +552,14 @@ fn drag_polar_swept(ac: &Aircraft, sweep_quarter_chord: Sweep) -> swept_wing::Dr
 
 /// Total thrust F = F0 (ρ/ρ0)^nρ (V/V0)^nV at full throttle (Eqs. 4.13–4.16) [N].
 pub fn thrust_max(ac: &Aircraft, rho: f64, v: f64) -> f64 {
+    thrust_lapse(ac, rho, v, f64::powf)
+}
+
+/// [`thrust_max`] with the power function `pow`: the lapse factors repeat from case to case
+/// (one altitude, a few speeds), so a study's analysis takes them from its [`Memo`].
+fn thrust_lapse(ac: &Aircraft, rho: f64, v: f64, mut pow: impl FnMut(f64, f64) -> f64) -> f64 {
     let p = &ac.propulsion;
-    // The lapse factors repeat from case to case (one altitude, a few speeds): remembered.
-    p.thrust_max
-        * crate::memo::powf(rho / atmosphere::RHO0, p.n_rho)
-        * crate::memo::powf(v / p.reference_speed, p.n_v)
+    p.thrust_max * pow(rho / atmosphere::RHO0, p.n_rho) * pow(v / p.reference_speed, p.n_v)
 }
 
 /// Why a condition has no analysis.
@@ -593,7 +597,7 @@ struct Trimmed {
     /// The aerodynamics at Mach − δ and Mach + δ, δ = [`Trimmed::mach_step`], for ∂Cm/∂V
     /// (computed with `aero`, as the planform terms are shared).
     aero_neighbours: [Aero; 2],
-    /// The minimal tail remembered with `aero` ([`crate::memo::min_sh_over_s`]).
+    /// The minimal tail remembered with `aero` ([`Memo::min_sh_over_s`]).
     min_tail: crate::memo::MinTail,
     lon: Longitudinal,
     cl: f64,
@@ -619,11 +623,14 @@ fn trimmed(
     pf: &Planform,
     cond: Condition,
     neighbours: bool,
+    memo: &mut Memo,
 ) -> Result<Trimmed, Failure> {
-    let atm = crate::memo::isa(cond.altitude).map_err(|message| Failure::OutOfRange {
-        key: "flight.altitude",
-        message,
-    })?;
+    let atm = memo
+        .isa(cond.altitude)
+        .map_err(|message| Failure::OutOfRange {
+            key: "flight.altitude",
+            message,
+        })?;
     let (rho, v) = (ac.flight.density.unwrap_or(atm.density), cond.speed);
     let mach = v / atm.speed_of_sound;
     if mach >= swept_wing::MACH_LIMIT {
@@ -639,7 +646,7 @@ fn trimmed(
     }
     let step = Trimmed::mach_step(mach);
     let ([aero, below, above], min_tail) = if neighbours {
-        crate::memo::aero_at(pf.id, mach, || {
+        memo.aero_at(pf.id, mach, || {
             aerodynamics_at(pf, [mach, mach - step, mach + step])
         })
     } else {
@@ -779,7 +786,8 @@ pub fn lateral_at(ac: &Aircraft, cond: Condition) -> Result<LateralPoint, Failur
 
 /// [`lateral_at`] on the aircraft's [`Planform`] (kept up to date by the caller).
 pub fn lateral_on(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<LateralPoint, Failure> {
-    let t = trimmed(ac, pf, cond, false)?;
+    let memo = &mut Memo::new();
+    let t = trimmed(ac, pf, cond, false, memo)?;
     let ld = lateral_derivatives(ac, pf, &t).ld;
     Ok(LateralPoint {
         derivatives: ld,
@@ -791,6 +799,7 @@ pub fn lateral_on(ac: &Aircraft, pf: &Planform, cond: Condition) -> Result<Later
             crate::physics::dynamics::Angle::new(t.trim.alpha),
             pf.climb,
             ld,
+            memo,
         ),
     })
 }
@@ -819,7 +828,7 @@ pub fn analyze_on(
     with_warnings: bool,
 ) -> Result<Analysis, Failure> {
     let mut out = Analysis::default();
-    analyze_into(ac, pf, cond, with_warnings, &mut out)?;
+    analyze_into(ac, pf, cond, with_warnings, &mut Memo::new(), &mut out)?;
     Ok(out)
 }
 
@@ -834,9 +843,10 @@ pub fn analyze_into(
     pf: &Planform,
     cond: Condition,
     with_warnings: bool,
+    memo: &mut Memo,
     out: &mut Analysis,
 ) -> Result<Verdict, Failure> {
-    let t = trimmed(ac, pf, cond, true)?;
+    let t = trimmed(ac, pf, cond, true, memo)?;
     let Trimmed {
         atm,
         rho,
@@ -920,7 +930,7 @@ pub fn analyze_into(
     let k2 = geo.k2;
     let sideslip = lateral::steady_sideslip(&ld, cl);
     let engines = ac.propulsion.engines.round() as u32;
-    let f_max = thrust_max(ac, rho, v);
+    let f_max = thrust_lapse(ac, rho, v, |b, e| memo.powf(b, e));
     let engine_out = (engines >= 2 && ac.propulsion.y_engine > 0.0).then(|| {
         let f_engine = f_max / f64::from(engines);
         lateral::engine_out(
@@ -948,7 +958,7 @@ pub fn analyze_into(
     // αTr with its sine and cosine, once: the thrust line (αTr + σ), the inertia axes (αTr + ι)
     // and the pitch attitude (γ0 + αTr) follow by the addition theorems.
     let alpha_tr = crate::physics::dynamics::Angle::new(trim.alpha);
-    let thrust_line = alpha_tr.plus(crate::memo::angle(ac.propulsion.thrust_angle));
+    let thrust_line = alpha_tr.plus(memo.angle(ac.propulsion.thrust_angle));
     let thrust_trim = (weight * pf.climb.sin + q_bar * s * cd) / thrust_line.cos;
     let throttle_trim = if f_max > 0.0 {
         thrust_trim / f_max
@@ -1003,7 +1013,7 @@ pub fn analyze_into(
         cm_v,
         lat: ld,
     };
-    let dyn_inputs = crate::dynamic_analysis::inputs(ac, &basis);
+    let dyn_inputs = crate::dynamic_analysis::inputs_with(ac, &basis, memo);
     crate::dynamic_analysis::dynamics_into(&dyn_inputs, &mut out.dynamics)
         .ok_or_else(|| Failure::Failed("linear model is not finite (check the inputs)".into()))?;
     out.speed = v;
@@ -1069,7 +1079,7 @@ pub fn analyze_into(
     out.sh_over_s_stability_limit = sc.sh_over_s_stability(x_cg);
     out.sh_over_s_control_limit = sc.sh_over_s_control(x_cg);
     out.sh_over_s_min =
-        crate::memo::min_sh_over_s(min_tail, (pf.id, mach), &sc, ac.requirements.cg_range_mac);
+        memo.min_sh_over_s(min_tail, (pf.id, mach), &sc, ac.requirements.cg_range_mac);
     out.cg_forward_limit_mac = cg_fwd;
     out.cg_aft_limit_mac = cg_aft;
     out.lateral = ld;
