@@ -846,31 +846,61 @@ pub fn analyze_into(
     memo: &mut Memo,
     out: &mut Analysis,
 ) -> Result<Verdict, Failure> {
+    // The stages, each from the results of those before it.
     let t = trimmed(ac, pf, cond, true, memo)?;
+    let st = static_longitudinal(ac, pf, &t);
+    let tail = tail_sizing(ac, &t.aero);
+    let lat = lateral_stage(ac, pf, &t, memo);
+    let chapter4 = dynamics_basis(ac, pf, &t, &st, &lat, memo);
+    // Linear models, modes and handling-quality levels (chapter 4), in place.
+    let dyn_inputs = crate::dynamic_analysis::inputs_with(ac, &chapter4.basis, memo);
+    crate::dynamic_analysis::dynamics_into(&dyn_inputs, &mut out.dynamics)
+        .ok_or_else(|| Failure::Failed("linear model is not finite (check the inputs)".into()))?;
+    write_record(ac, pf, cond, &t, &st, &tail, &lat, &chapter4, memo, out);
+    let decided = checks::Decided {
+        trim_eta: t.trim.eta,
+        engine_out_zeta: lat.engine_out.and_then(|e| e.wings_level).map(|x| x[1]),
+    };
+    Ok(checks::check(ac, &decided, with_warnings, out))
+}
+
+/// Static longitudinal stability, trim details and stick forces of a trimmed condition
+/// (lecture 3.1.2–3.1.5).
+struct StaticLongitudinal {
+    static_margin: f64,
+    x_np: f64,
+    x_np_free: f64,
+    static_margin_free: f64,
+    delta_free: f64,
+    cl_alpha_free: f64,
+    x_mp: f64,
+    x_mp_free: f64,
+    polar: swept_wing::DragPolar,
+    cd: f64,
+    eta_tail_aft: f64,
+    stab_trim: f64,
+    eta_per_g: f64,
+    sf: StickForce,
+    stick_force: f64,
+    trim_tab: Option<f64>,
+}
+
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
+#[inline(always)]
+fn static_longitudinal(ac: &Aircraft, pf: &Planform, t: &Trimmed) -> StaticLongitudinal {
     let Trimmed {
-        atm,
         rho,
         v,
         mach,
-        aero,
-        aero_neighbours: [aero_below, aero_above],
-        min_tail,
         lon,
         cl,
         mu,
         est_cl_alpha,
         d,
-        trim,
+        ..
     } = t;
-    let mach_step = Trimmed::mach_step(mach);
-    let q_bar = 0.5 * rho * v * v;
-    let (s, l_mu, half_span, lam) = (ac.wing.area, ac.wing.mac, ac.half_span(), ac.aspect_ratio());
-    let weight = ac.mass.mass * G0;
+    let (rho, v, mach, cl, mu) = (*rho, *v, *mach, *cl, *mu);
     let x_cg = ac.cg.x_over_mac;
-    let given = &ac.derivatives;
-
-    // ---- Longitudinal (the estimates, given values and trim are in `trimmed`).
-    let gamma0 = ac.flight.climb_angle;
     let (cl_alpha, cm_alpha) = (d.cl_alpha, d.cm_alpha);
     // Static margin from the final derivatives, ∂Cm/∂CL = −σ (Eq. 3.18); with nothing given
     // this is Eq. (3.17) exactly. The free-elevator shift comes from the tail model (3.34).
@@ -887,10 +917,11 @@ pub fn analyze_into(
     let cd = polar.cd(cl, mach);
     let eta_tail_aft = longitudinal::trim_eta_tail_aft(d.cm_0, static_margin, cl, d.cm_eta);
     let stab_trim =
-        longitudinal::stabilizer_trim(&d, lon.incidence, lon.cl_alpha_h, lon.v_h_np(), cl, 0.0);
-    let eta_per_g = longitudinal::elevator_per_g(&d, cl, mu);
+        longitudinal::stabilizer_trim(d, lon.incidence, lon.cl_alpha_h, lon.v_h_np(), cl, 0.0);
+    let eta_per_g = longitudinal::elevator_per_g(d, cl, mu);
 
     let ht = &ac.horizontal_tail;
+    let weight = ac.mass.mass * G0;
     let sf = StickForce {
         k1: StickForce::k1(
             ht.stick_gearing,
@@ -900,12 +931,13 @@ pub fn analyze_into(
             d.cm_eta,
             ht.dynamic_pressure_ratio,
         ),
-        wing_loading: weight / s,
+        wing_loading: weight / ac.wing.area,
         static_margin_free,
         free_lift_ratio: cl_alpha_free / cl_alpha,
         cm_0: d.cm_0,
     };
     let stick_force = sf.force(rho, v);
+    let q_bar = 0.5 * rho * v * v;
     let trim_tab = ht.ch_tab.map(|ch_tab| {
         longitudinal::trim_tab_angle(
             stick_force,
@@ -916,18 +948,72 @@ pub fn analyze_into(
             ch_tab,
         )
     });
+    StaticLongitudinal {
+        static_margin,
+        x_np,
+        x_np_free,
+        static_margin_free,
+        delta_free,
+        cl_alpha_free,
+        x_mp,
+        x_mp_free,
+        polar,
+        cd,
+        eta_tail_aft,
+        stab_trim,
+        eta_per_g,
+        sf,
+        stick_force,
+        trim_tab,
+    }
+}
 
-    // ---- Tail sizing.
-    let sc = scissor(ac, &aero);
-    let sh_over_s = ac.sh() / s;
+/// The scissor plot of the aircraft's tail at these aerodynamics (lecture 3.1.4, Fig. 3.7)
+/// and the CG range of its tail size.
+struct TailSizing {
+    sc: Scissor,
+    sh_over_s: f64,
+    cg_fwd: f64,
+    cg_aft: f64,
+}
+
+#[inline(always)]
+fn tail_sizing(ac: &Aircraft, aero: &Aero) -> TailSizing {
+    let sc = scissor(ac, aero);
+    let sh_over_s = ac.sh() / ac.wing.area;
     let (cg_fwd, cg_aft) = sc.cg_range(sh_over_s);
+    TailSizing {
+        sc,
+        sh_over_s,
+        cg_fwd,
+        cg_aft,
+    }
+}
 
-    // ---- Lateral.
-    let vt = &ac.vertical_tail;
-    // Borrowed: destructured by value, the estimates were copied twice more.
-    let lateral = lateral_derivatives(ac, pf, &t);
-    let (geo, est, ld) = (&lateral.geo, &lateral.est, lateral.ld);
-    let k2 = geo.k2;
+/// Lateral derivatives and equilibria of a trimmed condition (lecture 3.2): steady sideslip,
+/// engine out, roll rate, aileron reversal, the steady turn and the spiral criterion.
+struct LateralStage {
+    lateral: Lateral,
+    sideslip: Option<lateral::SideslipRatios>,
+    /// Full-throttle thrust of all engines at this condition (Eqs. 4.13–4.16) [N].
+    f_max: f64,
+    engine_out: Option<lateral::EngineOut>,
+    p_per_xi: f64,
+    v_rev: Option<f64>,
+    reversal_factor: f64,
+    zeta_per_beta: f64,
+    turn: Option<[f64; 2]>,
+    turn_eta: f64,
+    spiral: f64,
+}
+
+#[inline(always)]
+fn lateral_stage(ac: &Aircraft, pf: &Planform, t: &Trimmed, memo: &mut Memo) -> LateralStage {
+    let (rho, v, cl, mu) = (t.rho, t.v, t.cl, t.mu);
+    let q_bar = 0.5 * rho * v * v;
+    let (s, half_span) = (ac.wing.area, ac.half_span());
+    let lateral = lateral_derivatives(ac, pf, t);
+    let ld = lateral.ld;
     let sideslip = lateral::steady_sideslip(&ld, cl);
     let engines = ac.propulsion.engines.round() as u32;
     let f_max = thrust_lapse(ac, rho, v, |b, e| memo.powf(b, e));
@@ -949,12 +1035,68 @@ pub fn analyze_into(
     let zeta_per_beta = lateral::rudder_per_sideslip_yaw_only(&ld);
     let n_turn = ac.flight.turn_load_factor;
     let turn = lateral::turn_controls(&ld, n_turn, v, half_span, G0);
-    let turn_eta = trim.eta + longitudinal::turn_delta_eta(&d, cl, n_turn, mu);
+    let turn_eta = t.trim.eta + longitudinal::turn_delta_eta(&t.d, cl, n_turn, mu);
     let spiral = lateral::spiral_criterion(&ld);
+    LateralStage {
+        lateral,
+        sideslip,
+        f_max,
+        engine_out,
+        p_per_xi,
+        v_rev,
+        reversal_factor,
+        zeta_per_beta,
+        turn,
+        turn_eta,
+        spiral,
+    }
+}
 
-    let deg = |x: f64| x.to_degrees();
+/// What the linear models are made from (chapter 4): the trim thrust (Eq. 2.36), the
+/// derivatives the static stages do not need (α̇, drag and speed derivatives) and the
+/// [`crate::dynamic_analysis::Basis`] of them all.
+struct Chapter4 {
+    thrust_trim: f64,
+    throttle_trim: f64,
+    cm_alpha_dot: f64,
+    cl_alpha_dot: f64,
+    cd_alpha: f64,
+    cl_v: f64,
+    cd_v: f64,
+    cm_v: f64,
+    basis: crate::dynamic_analysis::Basis,
+}
 
-    // ---- Chapter 4: trim thrust (Eq. 2.36), linear models, modes, levels.
+#[inline(always)]
+fn dynamics_basis(
+    ac: &Aircraft,
+    pf: &Planform,
+    t: &Trimmed,
+    st: &StaticLongitudinal,
+    lat: &LateralStage,
+    memo: &mut Memo,
+) -> Chapter4 {
+    let Trimmed {
+        atm,
+        rho,
+        v,
+        mach,
+        aero_neighbours: [aero_below, aero_above],
+        lon,
+        cl,
+        d,
+        trim,
+        ..
+    } = t;
+    let (rho, v, mach, cl) = (*rho, *v, *mach, *cl);
+    let (polar, cd, f_max) = (&st.polar, st.cd, lat.f_max);
+    let (cl_alpha, cm_alpha) = (d.cl_alpha, d.cm_alpha);
+    let mach_step = Trimmed::mach_step(mach);
+    let q_bar = 0.5 * rho * v * v;
+    let s = ac.wing.area;
+    let weight = ac.mass.mass * G0;
+    let x_cg = ac.cg.x_over_mac;
+    let given = &ac.derivatives;
     // αTr with its sine and cosine, once: the thrust line (αTr + σ), the inertia axes (αTr + ι)
     // and the pitch attitude (γ0 + αTr) follow by the addition theorems.
     let alpha_tr = crate::physics::dynamics::Angle::new(trim.alpha);
@@ -985,7 +1127,7 @@ pub fn analyze_into(
                 let l = longitudinal_model(ac, aero);
                 l.cm_0() + l.cm_alpha(x_cg) * trim.alpha + l.cm_eta(x_cg) * trim.eta
             };
-            (cm_at(&aero_above) - cm_at(&aero_below)) / (2.0 * mach_step * a_sound)
+            (cm_at(aero_above) - cm_at(aero_below)) / (2.0 * mach_step * a_sound)
         } else {
             0.0
         }
@@ -1011,11 +1153,109 @@ pub fn analyze_into(
         cl_v,
         cd_v,
         cm_v,
-        lat: ld,
+        lat: lat.lateral.ld,
     };
-    let dyn_inputs = crate::dynamic_analysis::inputs_with(ac, &basis, memo);
-    crate::dynamic_analysis::dynamics_into(&dyn_inputs, &mut out.dynamics)
-        .ok_or_else(|| Failure::Failed("linear model is not finite (check the inputs)".into()))?;
+    Chapter4 {
+        thrust_trim,
+        throttle_trim,
+        cm_alpha_dot,
+        cl_alpha_dot,
+        cd_alpha,
+        cl_v,
+        cd_v,
+        cm_v,
+        basis,
+    }
+}
+
+/// Writes the stages' results into the record (every field but the dynamics, which are
+/// written in place, and the warnings, which the checks write).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn write_record(
+    ac: &Aircraft,
+    pf: &Planform,
+    cond: Condition,
+    t: &Trimmed,
+    st: &StaticLongitudinal,
+    tail: &TailSizing,
+    lat: &LateralStage,
+    chapter4: &Chapter4,
+    memo: &mut Memo,
+    out: &mut Analysis,
+) {
+    let &Trimmed {
+        rho,
+        v,
+        mach,
+        aero,
+        min_tail,
+        lon,
+        cl,
+        mu,
+        d,
+        trim,
+        ..
+    } = t;
+    let &StaticLongitudinal {
+        static_margin,
+        x_np,
+        x_np_free,
+        static_margin_free,
+        delta_free,
+        cl_alpha_free,
+        x_mp,
+        x_mp_free,
+        polar,
+        cd,
+        eta_tail_aft,
+        stab_trim,
+        eta_per_g,
+        sf,
+        stick_force,
+        trim_tab,
+    } = st;
+    let &TailSizing {
+        sc,
+        sh_over_s,
+        cg_fwd,
+        cg_aft,
+    } = tail;
+    let &LateralStage {
+        ref lateral,
+        sideslip,
+        f_max,
+        engine_out,
+        p_per_xi,
+        v_rev,
+        reversal_factor,
+        zeta_per_beta,
+        turn,
+        turn_eta,
+        spiral,
+    } = lat;
+    let &Chapter4 {
+        thrust_trim,
+        throttle_trim,
+        cm_alpha_dot,
+        cl_alpha_dot,
+        cd_alpha,
+        cl_v,
+        cd_v,
+        cm_v,
+        ..
+    } = chapter4;
+    let (geo, est, ld) = (&lateral.geo, &lateral.est, lateral.ld);
+    let q_bar = 0.5 * rho * v * v;
+    let (s, l_mu, lam) = (ac.wing.area, ac.wing.mac, ac.aspect_ratio());
+    let x_cg = ac.cg.x_over_mac;
+    let (ht, vt) = (&ac.horizontal_tail, &ac.vertical_tail);
+    let gamma0 = ac.flight.climb_angle;
+    let n_turn = ac.flight.turn_load_factor;
+    let (cl_alpha, cm_alpha) = (d.cl_alpha, d.cm_alpha);
+    let k2 = geo.k2;
+    let deg = |x: f64| x.to_degrees();
+
     out.speed = v;
     out.altitude = cond.altitude;
     out.density = rho;
@@ -1120,12 +1360,7 @@ pub fn analyze_into(
     out.turn_eta_deg = deg(turn_eta);
     out.turn_xi_deg = turn.map(|t| deg(t[0]));
     out.turn_zeta_deg = turn.map(|t| deg(t[1]));
-    given.present_keys_into(&mut out.given_derivatives);
-    let decided = checks::Decided {
-        trim_eta: trim.eta,
-        engine_out_zeta: engine_out.and_then(|e| e.wings_level).map(|x| x[1]),
-    };
-    Ok(checks::check(ac, &decided, with_warnings, out))
+    ac.derivatives.present_keys_into(&mut out.given_derivatives);
 }
 
 /// Given lateral derivatives over a base set (estimates in the same axes).
