@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Notebook users' side of CI (issue 7): a virtual environment with the pinned packages of
+# Notebook users' side of CI: a virtual environment with the pinned packages of
 # ci/requirements.txt (outside the clone, reused while the pins are unchanged), the shipped
 # studies the notebooks read, both notebooks executed end to end (a failing cell fails), and
 # the pytest suite tests/python.

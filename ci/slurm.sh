@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Cluster side of CI (issue 7), on a real Slurm: installs Slurm and munge from Debian's
+# Cluster side of CI, on a real Slurm: installs Slurm and munge from Debian's
 # packages, starts munged, slurmctld and slurmd for localhost from a config in a temporary
 # folder, runs examples/cluster/cluster_sweep.toml (200,000 cases) as a 4-task job array with
 # the shipped examples/cluster/stabsweep-array.sbatch and `sbatch --wait`, finalizes it with

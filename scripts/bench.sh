@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The end-to-end throughput benchmark (README, Performance): studies/bench_1m.toml, 1,000,000
+# The end-to-end throughput benchmark (docs/performance.md): studies/bench_1m.toml, 1,000,000
 # cases, all analyses, on all cores, once with the default columns and once with every column
 # (the same study with `columns = "all"`); the median wall time, cases/s and peak RSS of RUNS
 # runs each, and the size written. Then the write alone, two ways:
@@ -11,7 +11,7 @@
 #                written from it), and the end-to-end wall time as a multiple of it. On this
 #                virtual machine the write alone is slower than the same write in a run: the
 #                held table takes the memory pages the page cache would reuse, and the files'
-#                pages come new from the host (README, Performance).
+#                pages come new from the host (docs/performance.md).
 #
 # Usage: scripts/bench.sh [BINARY] [RUNS]
 #   BINARY  default target/release/stabsweep (built when missing); target/pgo/stabsweep is the

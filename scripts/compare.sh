@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Two or more builds side by side (README, Performance): this machine's speed drifts by up to
+# Two or more builds side by side (docs/performance.md): this machine's speed drifts by up to
 # 2× within the hour, so builds timed one after the other do not compare. Runs bench_1m (or
 # STUDY) with each binary in turn (after one untimed run of each), RUNS rounds, the order
 # reversed every other round, and prints each binary's median wall time and CPU time (user +

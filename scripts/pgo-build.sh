@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Profile-guided release build of stabsweep → target/pgo/stabsweep (README, Performance).
+# Profile-guided release build of stabsweep → target/pgo/stabsweep (docs/performance.md).
 #
 # 1. stabsweep's own crates are built instrumented (the dependencies are not rebuilt: see
 #    scripts/pgo-rustc), 2. the instrumented binary runs shipped studies (bench_1m with the

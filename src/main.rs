@@ -12,7 +12,7 @@ fn main() -> ExitCode {
 /// frames. By default glibc maps every block of 128 KiB or more freshly and returns freed
 /// memory above 128 KiB to the kernel, so those buffers page-faulted again each time. With a
 /// 32 MiB mapping threshold and a 256 MiB trim threshold they are reused. Measured side by
-/// side (fifth session, README): 300,000 cases with every column on one thread 3.41 s of CPU
+/// side (2026-12-18, c44937c): 300,000 cases with every column on one thread 3.41 s of CPU
 /// against 3.75 s; on two cores the system time of bench_1m 0.58 s against 1.08 s (all
 /// columns) and 0.21 s against 0.29 s (default), of the summaries 2.5 s against 3.1 s, with
 /// the wall times within the noise; peak RSS 142 against 139 MiB (default columns), 163

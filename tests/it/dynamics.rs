@@ -16,7 +16,8 @@ fn pole(a: &serde_json::Value, mode: &str) -> C64 {
     )
 }
 
-/// The rule: every pole within 2 %, or within 0.005 1/s for poles near zero.
+/// The acceptance rule for published poles (`tests/data/SOURCES.md`): every pole within 2 %, or
+/// within 0.005 1/s for poles near zero.
 fn assert_pole(name: &str, got: C64, published: C64) {
     let err = (got - published).norm();
     let ok = err <= 0.02 * published.norm() || (published.norm() < 0.05 && err <= 0.005);
@@ -137,7 +138,8 @@ fn body_and_stability_axes_give_the_same_poles() {
 }
 
 /// The lecture's small-angle form (4.45) against stability-axis inertia: at αTr ≈ 5° from the
-/// zero-lift line the Dutch-roll damping moves by a clearly visible amount (MODEL.md: ~20 %).
+/// zero-lift line the Dutch-roll damping moves by a clearly visible amount (about 20 % already
+/// at αTr ≈ 3°, which is why the stability-axis inertia is the default).
 #[test]
 fn small_angle_inertia_form_moves_dutch_roll_damping() {
     let text = aircraft_text("a300.toml");

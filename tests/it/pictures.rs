@@ -1,4 +1,4 @@
-//! One picture per summary (issue 5): every picture renders as PNG and SVG from a speed ×
+//! One picture per summary: every picture renders as PNG and SVG from a speed ×
 //! altitude study, is non-trivial and shows what it should; a missing or empty summary gives
 //! no picture and no error.
 

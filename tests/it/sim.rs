@@ -1,4 +1,4 @@
-//! Issue 6: the nonlinear 12-state model, its trim and numerical linearisation against the
+//! The nonlinear 12-state model (chapter 2), its trim and numerical linearisation against the
 //! analytical models (4.12), (4.50), and the time integration.
 
 use crate::common::*;

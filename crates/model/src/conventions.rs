@@ -1,5 +1,5 @@
 //! Reference conventions of dimensionless derivatives and their conversion (see
-//! `docs/conventions.md` and `../shared/MODEL.md`, Conventions).
+//! `docs/conventions.md`).
 //!
 //! stabsweep uses the lecture's normalisation throughout:
 //! - longitudinal coefficients on S and lµ, rates q·lµ/V and α̇·lµ/V (Eq. 3.37);

@@ -1,8 +1,8 @@
 //! Handling-quality levels — MIL-F-8785C [HQ] and the lecture's Tables 4.1 and 4.3.
 //!
-//! The limits are data (the tables below, as in `../shared/handling-qualities.md`), not
-//! branches: each level is the best one whose row is satisfied, and the result says which
-//! limit decided it. Level 4 means "worse than Level 3".
+//! The limits are data (the tables below hold MIL-F-8785C's numbers, not the older 8785B
+//! tables that many textbooks reprint), not branches: each level is the best one whose row is
+//! satisfied, and the result says which limit decided it. Level 4 means "worse than Level 3".
 
 use crate::aircraft::AircraftClass;
 use crate::physics::modes::Mode;
@@ -62,7 +62,7 @@ pub struct Reason {
 
 /// Text written straight into a `String`, piece by piece, without `core::fmt`'s machinery
 /// (its argument parsing and dynamic calls, with the reasons' and warnings' numbers, were
-/// 3.7 % of a run with every column, eleventh session).
+/// 3.7 % of a run with every column, 2026-12-20).
 pub trait Piece {
     fn put(&self, out: &mut String);
 }
@@ -158,7 +158,7 @@ fn push_fixed(out: &mut String, negative: bool, k: u64, places: usize) {
 /// so rounding it gives the same digits unless it lies within 10⁻⁶ of a half; those and
 /// everything else go to `core::fmt`. The level reasons write their values so, and the
 /// warnings their numbers (`core::fmt`'s exact float formatting was 3 % of a run with every
-/// column, eleventh session).
+/// column, 2026-12-20).
 #[derive(Clone, Copy)]
 pub struct Fixed<const N: usize>(pub f64);
 
@@ -411,7 +411,7 @@ fn group_ok(group: &str, c: AircraftClass) -> bool {
 }
 
 /// Short-period level: damping (Table IV) and CAP (Figs. 1–3); the worse decides.
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 pub fn short_period(
     mode: &Mode,
@@ -514,7 +514,7 @@ pub fn short_period(
 }
 
 /// Phugoid level (3.2.1.2).
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 pub fn phugoid(mode: &Mode) -> Rating {
     let d = mode
@@ -546,7 +546,7 @@ pub fn phugoid(mode: &Mode) -> Rating {
 }
 
 /// Dutch-roll level (Table VI) with the ω0²|Φ/β| correction.
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 pub fn dutch_roll(
     mode: &Mode,
@@ -627,7 +627,7 @@ pub fn dutch_roll(
 }
 
 /// Roll-mode level (Table VII); a coupled roll-spiral oscillation is rated by 3.3.1.4.
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 pub fn roll(mode: &Mode, coupled: bool, cat: Category, class: AircraftClass) -> Rating {
     if coupled {
@@ -681,7 +681,7 @@ pub fn roll(mode: &Mode, coupled: bool, cat: Category, class: AircraftClass) -> 
 }
 
 /// Spiral level (Table VIII).
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 pub fn spiral(mode: &Mode, coupled: bool, cat: Category) -> Rating {
     if coupled {

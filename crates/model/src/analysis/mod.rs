@@ -616,7 +616,7 @@ impl Trimmed {
 
 /// `neighbours = false` leaves out the aerodynamics at Mach ± δ (`aero_neighbours` are then
 /// `aero` itself): the lateral results alone do not use them.
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 fn trimmed(
     ac: &Aircraft,
@@ -699,7 +699,7 @@ struct Lateral {
     ld: LateralDerivatives,
 }
 
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 fn lateral_derivatives(ac: &Aircraft, pf: &Planform, t: &Trimmed) -> Lateral {
     let (s, l_mu) = (ac.wing.area, ac.wing.mac);

@@ -1,6 +1,6 @@
 //! International Standard Atmosphere (ISA, identical to the US Standard Atmosphere 1976 up to
-//! 47 km geopotential altitude). Not in the lecture; needed for altitude axes
-//! (`../shared/MODEL.md`, Atmosphere).
+//! 47 km geopotential altitude). Not in the lecture; needed for altitude axes, from 0 to at
+//! least 20 km.
 
 /// Sea-level temperature T0 [K].
 pub const T0: f64 = 288.15;
@@ -92,10 +92,10 @@ fn layer_top(t_b: f64, p_b: f64, lapse: f64, dh: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    /// Test vectors of `../shared/MODEL.md`, to their printed digits. The 11 km values are
-    /// those of the tropopause, 11 km geopotential; ρ(5 km) = 0.73643 kg/m³ is the US 1976
-    /// table entry at 5 km *geometric* height (4996.1 m geopotential) — at 5 km geopotential
-    /// the density is 0.73612 kg/m³ (US 1976 table by geopotential altitude).
+    /// ISA test vectors (ρ, T and p at 11 km, ρ at 5 km), to their printed digits. The 11 km
+    /// values are those of the tropopause, 11 km geopotential; ρ(5 km) = 0.73643 kg/m³ is the
+    /// US 1976 table entry at 5 km *geometric* height (4996.1 m geopotential) — at 5 km
+    /// geopotential the density is 0.73612 kg/m³ (US 1976 table by geopotential altitude).
     #[test]
     fn xval_isa_model_vectors() {
         let a11 = isa(11_000.0).unwrap();

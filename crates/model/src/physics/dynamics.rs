@@ -182,7 +182,7 @@ impl LongitudinalInputs {
     }
 
     /// State-space model — Eq. (4.12); the α̇ terms are eliminated from the α̇ and q̇ rows.
-    // Inlined into each case's analysis: its result is built in place (README, Performance).
+    // Inlined into each case's analysis: its result is built in place (docs/performance.md).
     #[inline(always)]
     pub fn model(&self) -> LinearModel {
         let d = self.dimensional();
@@ -327,7 +327,7 @@ impl LateralInputs {
     }
 
     /// State-space model — Eq. (4.50).
-    // Inlined into each case's analysis: its result is built in place (README, Performance).
+    // Inlined into each case's analysis: its result is built in place (docs/performance.md).
     #[inline(always)]
     pub fn model(&self) -> LinearModel {
         let d = self.dimensional();

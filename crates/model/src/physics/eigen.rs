@@ -8,8 +8,16 @@
 //! root fails the residual check (taken for the roots whose Newton steps did not converge: a
 //! converged root passes it by construction), the roots' sum is not the trace, or anything is
 //! not finite, the Schur decomposition of nalgebra is used instead. A case's two matrices are
-//! solved side by side ([`eigenvalues_pair`]). Measured speeds are in
-//! `../shared/notes/rust-stack.md` and the benchmark in `benches/`.
+//! solved side by side ([`eigenvalues_pair`]).
+//!
+//! Why not nalgebra alone: for one realistic 4×4 state matrix (release, one thread, measured
+//! before this module was written, 7604c0e, 2026-12-13) the quartic with its Newton steps
+//! took 0.71 µs at a backward error of 2.2·10⁻¹⁶, nalgebra's `Schur::try_new` 2.0 µs and
+//! `Matrix4::complex_eigenvalues` 1.7–2.0 µs (which has no iteration limit and unwraps: a
+//! pathological matrix can hang or panic), faer's `evd_real` 5.1 µs. Ferrari's resolvent
+//! cubic must take its largest real root: the first Cardano root gave O(1) errors on about
+//! 2 % of matrices. The benchmarks are `eigen_*` in `benches/case.rs`; current figures in
+//! `docs/performance.md`.
 
 use nalgebra::{Complex, Matrix4};
 

@@ -204,7 +204,7 @@ pub fn trim_eta_tail_aft(cm_0: f64, static_margin: f64, cl: f64, cm_eta: f64) ->
 /// CLα Δα + CLη Δη = Δn CL1 − CLq q̂ and Cmα Δα + Cmη Δη = −Cmq q̂ with q̂ = q lµ/V = Δn CL1/µ.
 /// Returns Δη/Δn [rad]. With CLη = CLq = 0 this is Eq. (3.41),
 /// Δη/Δn = (CL1/Cmη)·[(xnp − xcg)/lµ − Cmq/µ] = CL1 (xmp − xcg)/(lµ Cmη) < 0:
-/// a pull-up needs trailing-edge-up elevator. (The lecture's text and `MODEL.md` print a
+/// a pull-up needs trailing-edge-up elevator. (The lecture's text prints a
 /// leading minus sign; with Cmη < 0 that would ask for down-elevator, and substituting (3.39)
 /// into (3.38) gives the sign used here — see `docs/conventions.md`.)
 pub fn elevator_per_g(d: &TrimDerivatives, cl_1g: f64, mu: f64) -> f64 {

@@ -136,7 +136,7 @@ struct Distances([[f64; 4]; 4]);
 
 impl Distances {
     /// `p_abs[i]` = |p[i]|, as [`abs`] takes it.
-    // Inlined into each case's analysis: its result is built in place (README, Performance).
+    // Inlined into each case's analysis: its result is built in place (docs/performance.md).
     #[inline(always)]
     fn new(p: &[C64; 4], p_abs: &[f64; 4], a: &[C64; 4], floor: f64) -> Self {
         let a_abs = a.map(abs);
@@ -171,7 +171,7 @@ impl Distances {
 /// reals or an exact conjugate pair: then the nearest conjugate of a complex root, at distance
 /// zero, is its pair's other root (the search below finds the same unless the two pairs are
 /// equal, which it is left to), and the search is skipped (1 % of a case).
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 fn partners(p: &[C64; 4], method: eigen::Method) -> [usize; 4] {
     let pair = |k: usize| -> Option<[usize; 2]> {
@@ -320,7 +320,7 @@ pub fn longitudinal_modes_into(
 
 /// [`longitudinal_modes_into`] from the eigenvalues of `a` (of [`eigen::eigenvalues`] or
 /// [`eigen::eigenvalues_pair`]).
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 pub fn longitudinal_modes_of(
     a: &Mat4,
@@ -510,7 +510,7 @@ pub fn lateral_modes_into(a: &Mat4, v0: f64, out: LateralSlots) -> Option<Latera
 }
 
 /// [`lateral_modes_into`] from the eigenvalues of `a` (see [`longitudinal_modes_of`]).
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 pub fn lateral_modes_of(
     a: &Mat4,
@@ -588,7 +588,7 @@ impl LateralIdentity {
 
 /// Assigns the eigenvalues of the Eq. (4.50) matrix to the Dutch roll, roll and spiral: the
 /// assignment closest to the approximations (Eqs. 4.52, 4.56–4.57), a pair for the Dutch roll.
-// Inlined into each case's analysis: its result is built in place (README, Performance).
+// Inlined into each case's analysis: its result is built in place (docs/performance.md).
 #[inline(always)]
 fn identify_lateral(
     a: &Mat4,

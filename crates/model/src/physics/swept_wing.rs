@@ -8,7 +8,7 @@
 //!
 //! - lift slopes by Helmbold–Diederich in the DATCOM form (USAF DATCOM 4.1.3.2, Method 1)
 //!   with β = √(1 − M²) and the half-chord sweep, and the antisymmetric (roll-type) slope of
-//!   `MODEL.md` generalised the same way;
+//!   `lateral::a_anti` generalised the same way;
 //! - slopes *given* in a file are low-speed values and are scaled by the same method's ratio
 //!   CLα(M)/CLα(0) (DATCOM applies the ratio the same way to the downwash, 4.4.1);
 //! - the sweep terms of the lateral derivatives (DATCOM 5.1.2.1, 7.1.2.2, 7.1.2.3);
@@ -104,7 +104,7 @@ impl Surface {
         self.lift_slope(mach) / self.lift_slope(0.0)
     }
 
-    /// Lift slope of the antisymmetric (roll-type) loading: the `MODEL.md` form
+    /// Lift slope of the antisymmetric (roll-type) loading: the form of `lateral::a_anti`
     /// a_anti = πΛ/(2 + √(4 + (πΛ/CLα∞)²)) is Helmbold's slope of a wing of half the aspect
     /// ratio (each half wing carries one sign of the loading); with sweep and Mach it becomes
     /// a_anti = πΛ/(2 + √(4 + (πΛ/CLα∞)²·(β² + tan²Λc/2))), as in DATCOM 4.1.3.2.
@@ -354,8 +354,9 @@ mod tests {
         }
     }
 
-    /// The vortex-lattice figure for an A300-class wing alone (A 7.73, Λc/4 28°, λ 0.3,
-    /// ν 5°, CL 0.36, low speed): Clβ ≈ −0.23 (half span), the lecture's dihedral term alone
+    /// The vortex-lattice reference figure for an A300-class wing alone (the reference since
+    /// the swept-wing methods came in, 672d170, 2026-12-14; A 7.73, Λc/4 28°, λ 0.3, ν 5°,
+    /// CL 0.36, low speed): Clβ ≈ −0.23 (half span), the lecture's dihedral term alone
     /// ≈ −0.14. Dihedral (3.99) with the swept antisymmetric slope plus the sweep term: 10 %.
     #[test]
     fn a300_class_wing_clbeta_against_vortex_lattice() {

@@ -93,7 +93,7 @@ impl Scissor {
     /// is the quadratic W k c s² + (W a c + W k C − k r*H C + a c r*H − m k) s + (W a C − m a) = 0;
     /// its smallest root below the pole of the forward line. `None` when no tail up to
     /// SH/S = 2 gives the range.
-    // Inlined into each case's analysis: its result is built in place (README, Performance).
+    // Inlined into each case's analysis: its result is built in place (docs/performance.md).
     #[inline(always)]
     pub fn min_sh_over_s(&self, cg_range: f64) -> Option<f64> {
         let f = |s: f64| self.aft_cg_limit(s) - self.forward_cg_limit(s) - cg_range;

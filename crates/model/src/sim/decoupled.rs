@@ -37,9 +37,10 @@
 //! lateral form is therefore exact to first order in (β, p, r, Φ, ξ, ζ) about a trim point and
 //! differs at second order (sin Φ → Φ, cos Φ → 1, products of β with Φ, p, r, ...).
 //!
-//! Inertia: the lecture's principal axes have Ixz = 0. The model admits Ixz in body axes
-//! (MODEL.md, "Inertia"); the rows ṗ, ṙ here solve Ix ṗ − Ixz ṙ = L, Iz ṙ − Ixz ṗ = N, which
-//! is the lecture's form exactly when Ixz = 0 (the ω × Iω terms all carry q = 0).
+//! Inertia: the lecture's principal axes have Ixz = 0. The model admits Ixz in body axes, as
+//! published data sets give it (`docs/conventions.md`, 3.3); the rows ṗ, ṙ here solve
+//! Ix ṗ − Ixz ṙ = L, Iz ṙ − Ixz ṗ = N, which is the lecture's form exactly when Ixz = 0 (the
+//! ω × Iω terms all carry q = 0).
 
 use super::model::{
     Controls, DELTA_T, Model, N_STATES, P, PHI, PSI, Q, R, State, THETA, U, V, W, ZG,
