@@ -3,7 +3,7 @@
 //!     cargo bench --bench case
 //!
 //! `dynamics_case`: trim + both linear models + eigenvalues + mode identification + levels
-//! (the issue-3 target: ≤ 2 µs). `analyze_case`: the whole chapter-3 + chapter-4 analysis of
+//! (target ≤ 2 µs, docs/performance.md). `analyze_case`: the whole chapter-3 + chapter-4 analysis of
 //! one case, as `analyze --json` computes it (without printing); `analyze_on_planform`: the
 //! same on a kept [`Planform`]; `analyze_into_record`: the same written into a kept record, as
 //! the study runner computes every case; `planform`: taking
