@@ -269,8 +269,10 @@ pub fn run(cli: Cli) -> Result<()> {
         } => {
             let (ac, a) = analyze_file(&aircraft, speed, altitude, &set)?;
             if json {
-                let text =
-                    serde_json::to_string_pretty(&a).map_err(|e| Error::Domain(e.to_string()))?;
+                let text = serde_json::to_string_pretty(&a).map_err(|source| Error::Record {
+                    path: "analyze --json".into(),
+                    source,
+                })?;
                 println!("{text}");
             } else {
                 print!("{}", crate::report::render(&ac, &a));
@@ -707,7 +709,7 @@ fn run_study(
 fn check_study(path: &Path) -> Result<()> {
     let ls = load_study(path)?;
     let st = &ls.study;
-    let cols = crate::study::columns::columns(st).map_err(Error::Domain)?;
+    let cols = crate::study::columns::columns(st).map_err(Error::Study)?;
     println!(
         "study {} — {} (aircraft: {})",
         st.name, st.description, ls.aircraft.name
@@ -882,7 +884,7 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         (None, None) => trim::Manoeuvre::Straight { gamma },
     };
     let t = trim::trim_reference(&ac, &a, &model, manoeuvre)
-        .map_err(|e| Error::Domain(format!("{}: {e}", args.aircraft.display())))?;
+        .map_err(|e| Error::Study(format!("{}: {e}", args.aircraft.display())))?;
     let mut x0 = t.x;
     let mut bad = Vec::new();
     for p in &args.perturb {

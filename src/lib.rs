@@ -18,10 +18,11 @@
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
 pub use stabsweep_model::{
-    aircraft, analysis, conventions, dynamic_analysis, error, handling, memo, outputs, physics,
+    aircraft, analysis, conventions, dynamic_analysis, handling, memo, outputs, physics,
 };
 
 pub mod cli;
+pub mod error;
 pub mod parquet_footer;
 pub mod plot;
 pub mod report;

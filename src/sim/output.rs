@@ -71,8 +71,10 @@ pub fn write_parquet(
         .into_iter()
         .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef)
         .collect();
-    let batch =
-        RecordBatch::try_new(schema.clone(), arrays).map_err(|e| Error::Domain(e.to_string()))?;
+    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|source| Error::Arrow {
+        context: "simulation history".into(),
+        source,
+    })?;
     let kv = metadata
         .iter()
         .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
@@ -177,8 +179,12 @@ pub fn pictures(
         ("lateral", "Lateral response", lateral),
     ] {
         let path = dir.join(format!("{name}.{}", format.ext()));
-        crate::plot::time_histories(&path, format, &format!("{what} — {title}"), &panels)
-            .map_err(Error::Domain)?;
+        crate::plot::time_histories(&path, format, &format!("{what} — {title}"), &panels).map_err(
+            |message| Error::Picture {
+                path: path.display().to_string(),
+                message,
+            },
+        )?;
         written.push(path);
     }
     Ok(written)

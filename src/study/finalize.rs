@@ -49,7 +49,7 @@ pub fn finalize(out: &Path) -> Result<FinalizeReport> {
 /// that are incomplete, and written to the manifest).
 pub fn finalize_with(out: &Path, shards: Option<u64>) -> Result<FinalizeReport> {
     if shards == Some(0) {
-        return Err(Error::Domain("the shard count must be at least 1".into()));
+        return Err(Error::Study("the shard count must be at least 1".into()));
     }
     let folder = Folder::at(out);
     // The manifest the shard that finished last wrote, if any: its shard count, and what
@@ -145,7 +145,7 @@ pub fn finalize_with(out: &Path, shards: Option<u64>) -> Result<FinalizeReport> 
     strays.retain(|s| !chunk_of(s).is_some_and(|c| unfinished.contains(&c)));
 
     if !missing.is_empty() || !broken.is_empty() || !temporaries.is_empty() || !strays.is_empty() {
-        return Err(Error::Domain(refusal(
+        return Err(Error::Folder(refusal(
             out,
             &study,
             shard_count,

@@ -284,7 +284,7 @@ impl Folder {
             remove_outputs(out)?;
         }
         if folder.manifest_path().exists() && !opts.resume {
-            return Err(Error::Domain(format!(
+            return Err(Error::Folder(format!(
                 "{} holds a complete result of this or another study; use --force to overwrite it",
                 out.display()
             )));
@@ -294,7 +294,7 @@ impl Folder {
             let same =
                 serde_json::from_str::<StudyMarker>(&prev).is_ok_and(|m| m.hash == marker.hash);
             if !same {
-                return Err(Error::Domain(format!(
+                return Err(Error::Folder(format!(
                     "{} holds results of a different study (or an edited one); use --force to start over",
                     out.display()
                 )));
@@ -311,7 +311,7 @@ impl Folder {
     pub fn chunks_to_run(&self, mine: &[u64], resume: bool) -> Result<(Vec<u64>, Vec<u64>)> {
         let (skip, todo): (Vec<u64>, Vec<u64>) = mine.iter().partition(|c| self.is_chunk_done(**c));
         if !skip.is_empty() && !resume {
-            return Err(Error::Domain(format!(
+            return Err(Error::Folder(format!(
                 "{} already holds {} finished chunks of this run; use --resume to finish the rest or --force to start over",
                 self.out.display(),
                 skip.len()
@@ -371,8 +371,7 @@ impl Folder {
     /// Writes the record of a chunk whose part files are complete.
     pub fn write_chunk_record(&self, rec: &ChunkRecord) -> Result<()> {
         let path = self.chunk_record_path(rec.chunk);
-        let text = serde_json::to_string(rec)
-            .map_err(|e| Error::Domain(format!("{}: {e}", path.display())))?;
+        let text = serde_json::to_string(rec).map_err(record(&path))?;
         write_atomic(&path, text.as_bytes())
     }
 
@@ -395,7 +394,7 @@ impl Folder {
             .map(|c| {
                 let path = self.chunk_record_path(c);
                 let text = std::fs::read_to_string(&path).map_err(io(&path))?;
-                parse_chunk_record(&text, &path).map_err(Error::Domain)
+                serde_json::from_str(&text).map_err(record(&path))
             })
             .collect()
     }
@@ -406,8 +405,7 @@ impl Folder {
     pub fn read_study_marker(&self) -> Result<StudyMarker> {
         let path = self.study_marker_path();
         let marker: StudyMarker = match std::fs::read_to_string(&path) {
-            Ok(t) => serde_json::from_str(&t)
-                .map_err(|e| Error::Domain(format!("{}: {e}", path.display())))?,
+            Ok(t) => serde_json::from_str(&t).map_err(record(&path))?,
             Err(source) => {
                 return Err(Error::Io {
                     path: format!(
@@ -424,11 +422,11 @@ impl Folder {
             ("hash", &marker.hash),
         ] {
             if v.is_empty() {
-                return Err(Error::Domain(format!("{}: `{k}` missing", path.display())));
+                return Err(Error::Folder(format!("{}: `{k}` missing", path.display())));
             }
         }
         if study_hash(&marker.study, &marker.aircraft) != marker.hash {
-            return Err(Error::Domain(format!(
+            return Err(Error::Folder(format!(
                 "{}: the study hash does not match its study and aircraft text (edited by hand, or \
                  written by another version of stabsweep)",
                 path.display()
@@ -444,7 +442,7 @@ impl Folder {
             path: format!("{} (not a finished study run?)", path.display()),
             source,
         })?;
-        serde_json::from_str(&text).map_err(|e| Error::Domain(format!("{}: {e}", path.display())))
+        serde_json::from_str(&text).map_err(record(&path))
     }
 
     /// Writes the manifest (replacing the one there); returns its path.
@@ -467,8 +465,16 @@ fn parse_chunk_record(text: &str, path: &Path) -> std::result::Result<ChunkRecor
     serde_json::from_str(text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// The error of a record at `path` that is not the JSON it should be.
+fn record(path: &Path) -> impl FnOnce(serde_json::Error) -> Error + '_ {
+    move |source| Error::Record {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
 fn to_json_pretty<T: Serialize>(value: &T, path: &Path) -> Result<Vec<u8>> {
-    serde_json::to_vec_pretty(value).map_err(|e| Error::Domain(format!("{}: {e}", path.display())))
+    serde_json::to_vec_pretty(value).map_err(record(path))
 }
 
 /// Writes `bytes` to `path` whole or not at all: into a temporary file beside it, renamed.

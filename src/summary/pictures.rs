@@ -12,10 +12,6 @@ use crate::study::Study;
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 
-fn domain(e: impl std::fmt::Display) -> Error {
-    Error::Domain(e.to_string())
-}
-
 fn read(out: &Path, name: &str) -> Result<Option<DataFrame>> {
     read_columns(out, name, None)
 }
@@ -33,26 +29,19 @@ fn read_columns(out: &Path, name: &str, columns: Option<&[&str]>) -> Result<Opti
     })?;
     let df = ParquetReader::new(f)
         .with_columns(columns.map(|c| c.iter().map(|n| n.to_string()).collect()))
-        .finish()
-        .map_err(domain)?;
+        .finish()?;
     Ok((df.height() > 0).then_some(df))
 }
 
 fn f64s(df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>> {
-    let c = df
-        .column(name)
-        .map_err(domain)?
-        .cast(&DataType::Float64)
-        .map_err(domain)?;
-    Ok(c.f64().map_err(domain)?.iter().collect())
+    let c = df.column(name)?.cast(&DataType::Float64)?;
+    Ok(c.f64()?.iter().collect())
 }
 
 fn bools(df: &DataFrame, name: &str) -> Result<Vec<bool>> {
     Ok(df
-        .column(name)
-        .map_err(domain)?
-        .bool()
-        .map_err(domain)?
+        .column(name)?
+        .bool()?
         .iter()
         .map(|b| b.unwrap_or(false))
         .collect())
@@ -60,10 +49,8 @@ fn bools(df: &DataFrame, name: &str) -> Result<Vec<bool>> {
 
 fn strs(df: &DataFrame, name: &str) -> Result<Vec<String>> {
     Ok(df
-        .column(name)
-        .map_err(domain)?
-        .str()
-        .map_err(domain)?
+        .column(name)?
+        .str()?
         .iter()
         .map(|s| s.unwrap_or_default().to_string())
         .collect())
@@ -147,7 +134,10 @@ impl Run<'_> {
         draw: impl FnOnce(&Path, Format) -> std::result::Result<(), String>,
     ) -> Result<()> {
         let p = plot::picture_path(self.out, name, self.format);
-        draw(&p, self.format).map_err(|e| Error::Domain(format!("{}: {e}", p.display())))?;
+        draw(&p, self.format).map_err(|message| Error::Picture {
+            path: p.display().to_string(),
+            message,
+        })?;
         self.written.push(p);
         Ok(())
     }
@@ -225,8 +215,7 @@ pub fn plot_all(out: &Path, format: Format) -> Result<Vec<PathBuf>> {
             speed: aircraft.flight.speed,
             altitude: aircraft.flight.altitude,
         },
-    )
-    .map_err(|e| Error::Domain(e.to_string()))?;
+    )?;
     let values = manifest.aircraft_text.as_deref().and_then(|t| {
         let mut v = crate::aircraft::Values::parse(t, "aircraft_text").ok()?;
         for f in &study.fixed {
@@ -270,7 +259,7 @@ fn tail_sizing(run: &mut Run) -> Result<()> {
                     .iter()
                     .map(|x| x.is_some_and(|x| (x - v).abs() <= 1e-9 * v.abs().max(1.0)))
                     .collect();
-                df = df.filter(&mask).map_err(domain)?;
+                df = df.filter(&mask)?;
             }
         }
     }
@@ -318,9 +307,7 @@ fn stability_map(run: &mut Run) -> Result<()> {
     // copied out (the whole map of design_space would be 0.6 GB of them).
     let step = (df.height() / 20_000).max(1);
     let every: Vec<IdxSize> = (0..df.height() as IdxSize).step_by(step).collect();
-    let df = df
-        .take(&IdxCa::from_vec("every".into(), every))
-        .map_err(domain)?;
+    let df = df.take(&IdxCa::from_vec("every".into(), every))?;
     let (x, y) = (f64s(&df, "minus_croll_beta")?, f64s(&df, "cn_beta")?);
     let (ss, ds) = (
         bools(&df, "spiral_stable")?,

@@ -21,10 +21,6 @@ pub const SUMMARIES: &[&str] = &[
     "stabilizer_trim",
 ];
 
-fn domain(e: impl std::fmt::Display) -> Error {
-    Error::Domain(e.to_string())
-}
-
 /// The study and aircraft of a finished run, from its manifest.
 pub fn study_of(out: &Path) -> Result<(crate::study::Study, crate::aircraft::Aircraft, Manifest)> {
     let folder = Folder::at(out);
@@ -120,8 +116,7 @@ fn summarize_all(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
                         t.iter().map(|p| p.trim_speed).collect::<Vec<_>>(),
                     )),
                 ],
-            )
-            .map_err(domain)?;
+            )?;
             written.extend(write_frame(&dir, "trim_curves", &meanings, df)?);
         }
         if want("stabilizer_trim") {
@@ -142,8 +137,7 @@ fn summarize_all(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
                         e.iter().map(|p| p.2).collect::<Vec<_>>(),
                     )),
                 ],
-            )
-            .map_err(domain)?;
+            )?;
             written.extend(write_frame(&dir, "stabilizer_trim", &meanings, df)?);
         }
     }
@@ -165,10 +159,8 @@ const TAIL_REDUCE_ROWS: usize = 800_000;
 
 /// Merges (and empties) the open tail-sizing partials into one row per group.
 fn merge_tail(parts: &mut Vec<LazyFrame>, spec: &TailSizingSpec) -> Result<DataFrame> {
-    let all = concat(std::mem::take(parts), UnionArgs::default()).map_err(domain)?;
-    tables::tail_sizing_reduce(all, spec)
-        .collect()
-        .map_err(domain)
+    let all = concat(std::mem::take(parts), UnionArgs::default())?;
+    Ok(tables::tail_sizing_reduce(all, spec).collect()?)
 }
 
 /// The summaries computed from the results table — tail-sizing map, stability map,
@@ -213,7 +205,7 @@ fn results_pass(
     };
     let do_tail = want("tail_sizing") && tail_spec.is_some();
     if want("tail_sizing") && tail_spec.is_none() && !want("stability_map") {
-        return Err(Error::Domain(
+        return Err(Error::Study(
             "tail_sizing needs a `cg.x_over_mac` axis and a horizontal-tail size axis".into(),
         ));
     }
@@ -300,7 +292,7 @@ fn results_pass(
         let (path, partition) = files.get(i)?;
         Some(
             tables::read_file(path, partition, &needed)
-                .map_err(|e| Error::Domain(format!("{}: {e}", path.display()))),
+                .map_err(|e| Error::Study(format!("{}: {e}", path.display()))),
         )
     };
     // Reading the next file overlaps with summarising the current one.
@@ -310,26 +302,10 @@ fn results_pass(
         let df = current?;
         let mut step = || -> Result<()> {
             if do_bounds {
-                let ids = df
-                    .column("case_id")
-                    .map_err(domain)?
-                    .u64()
-                    .map_err(domain)?;
-                let sc = df
-                    .column("spiral_criterion")
-                    .map_err(domain)?
-                    .f64()
-                    .map_err(domain)?;
-                let dr = df
-                    .column("dr_damping")
-                    .map_err(domain)?
-                    .f64()
-                    .map_err(domain)?;
-                let w0 = df
-                    .column("dr_omega0")
-                    .map_err(domain)?
-                    .f64()
-                    .map_err(domain)?;
+                let ids = df.column("case_id")?.u64()?;
+                let sc = df.column("spiral_criterion")?.f64()?;
+                let dr = df.column("dr_damping")?.f64()?;
+                let w0 = df.column("dr_omega0")?.f64()?;
                 for (((id, s), d), w) in ids.iter().zip(sc.iter()).zip(dr.iter()).zip(w0.iter()) {
                     if let Some(id) = id.map(|i| i as usize).filter(|i| *i < n) {
                         spiral[id] = s.unwrap_or(f64::NAN);
@@ -342,9 +318,7 @@ fn results_pass(
                 }
             }
             if let (true, Some(spec)) = (do_tail, &tail_spec) {
-                let part = tables::tail_sizing_partial(df.clone().lazy(), spec)
-                    .collect()
-                    .map_err(domain)?;
+                let part = tables::tail_sizing_partial(df.clone().lazy(), spec).collect()?;
                 // Groups of CG block B (case_id / block = B) have all their cases in that
                 // block: once a file starts in a later block than the lowest open one, the
                 // groups of the blocks before it are complete (files come in case order).
@@ -361,8 +335,8 @@ fn results_pass(
                         // tail_group = B·stride + (case_id mod stride), so B < first here.
                         let complete = col("tail_group").lt(lit(first * stride));
                         let split = |keep: Expr| merged.clone().lazy().filter(keep).collect();
-                        tail_done.push(split(complete.clone()).map_err(domain)?.lazy());
-                        let open = split(complete.not()).map_err(domain)?;
+                        tail_done.push(split(complete.clone())?.lazy());
+                        let open = split(complete.not())?;
                         tail_rows = open.height();
                         tail_parts.push(open.lazy());
                         tail_open_block = Some(first);
@@ -383,8 +357,7 @@ fn results_pass(
             if let (true, Some((x, y))) = (do_hq, &hq_axes) {
                 hq_parts.push(
                     tables::hq_envelope_partial(df.clone().lazy(), x, y)
-                        .collect()
-                        .map_err(domain)?
+                        .collect()?
                         .lazy(),
                 );
             }
@@ -395,8 +368,7 @@ fn results_pass(
         // while the grouped summaries aggregate.
         let points = do_map
             .then(|| tables::stability_points(df.clone().lazy(), &axes).collect())
-            .transpose()
-            .map_err(domain)?;
+            .transpose()?;
         let map_step = || -> Result<()> {
             if let (Some(w), Some(points)) = (map.as_mut(), &points) {
                 w.write(points)?;
@@ -430,21 +402,12 @@ fn results_pass(
         let mut written = Vec::new();
         if let (true, Some(spec)) = (do_tail, &tail_spec) {
             tail_done.extend(tail_parts);
-            let df = tables::tail_sizing_final(
-                concat(tail_done, UnionArgs::default()).map_err(domain)?,
-                spec,
-            )
-            .map_err(domain)?;
+            let df = tables::tail_sizing_final(concat(tail_done, UnionArgs::default())?, spec)?;
             written.extend(write_frame(dir, "tail_sizing", meanings, df)?);
         }
         if let (true, Some((x, y))) = (do_hq, &hq_axes) {
-            let df = tables::hq_envelope_final(
-                concat(hq_parts, UnionArgs::default()).map_err(domain)?,
-                x,
-                y,
-            )
-            .collect()
-            .map_err(domain)?;
+            let df = tables::hq_envelope_final(concat(hq_parts, UnionArgs::default())?, x, y)
+                .collect()?;
             written.extend(write_frame(dir, "hq_envelope", meanings, df)?);
         }
         Ok(written)
@@ -522,7 +485,7 @@ fn boundaries_frame(
         };
         cols.push(Column::from(col));
     }
-    DataFrame::new(h, cols).map_err(domain)
+    Ok(DataFrame::new(h, cols)?)
 }
 
 /// Pole tracks (one row per line, model, track and step, with the mode approximations beside
@@ -601,7 +564,7 @@ fn migration_frames(
             vals,
         )));
     }
-    let poles = DataFrame::new(h, cols).map_err(domain)?;
+    let poles = DataFrame::new(h, cols)?;
     let he = e_line.len();
     let events = DataFrame::new(
         he,
@@ -612,7 +575,6 @@ fn migration_frames(
             Column::from(Series::new("event".into(), e_kind)),
             Column::from(Series::new(format!("at_{axis_name}").as_str().into(), e_at)),
         ],
-    )
-    .map_err(domain)?;
+    )?;
     Ok((poles, events))
 }

@@ -26,24 +26,18 @@ impl fmt::Display for InputIssue {
     }
 }
 
-/// The crate's error.
+/// The model's error: problems in an input (an aircraft file's text or an override). Physics
+/// that fails for one condition is not an error but an
+/// [`analysis::Failure`](crate::analysis::Failure), which a study stores as a case's status.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// One or more problems in an input file or override; nothing was computed.
     #[error("{}", issues_text(.0))]
     Input(Vec<InputIssue>),
-    /// A file could not be read or written.
-    #[error("{path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
-    /// A value outside a model's domain (e.g. altitude outside the ISA range).
-    #[error("{0}")]
-    Domain(String),
 }
 
-fn issues_text(issues: &[InputIssue]) -> String {
+/// The text of a list of input problems: one a line, then their count when there are several.
+pub fn issues_text(issues: &[InputIssue]) -> String {
     let mut s = String::new();
     for (i, issue) in issues.iter().enumerate() {
         if i > 0 {

@@ -584,6 +584,8 @@ impl std::fmt::Display for Failure {
     }
 }
 
+impl std::error::Error for Failure {}
+
 /// The trimmed flight condition: atmosphere, Mach number, aerodynamics, the longitudinal
 /// estimates with given values in their place, and the trim (Eqs. 3.27, 4.1). The part of the
 /// analysis everything else starts from; shared by [`analyze_with`] and [`lateral_at`].
