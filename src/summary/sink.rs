@@ -538,6 +538,13 @@ pub fn write_frame(
 /// The rows of `batch` as CSV (RFC 4180: comma-separated, a header line, strings quoted
 /// when they hold a comma, quote or line break, nulls empty; floats in their shortest exact
 /// form), as blocks of rows formatted in parallel.
+///
+/// Why not polars' `CsvWriter` (feature "csv" is on): it writes the same bytes here (every
+/// summary CSV of the A300's 1 M-case all-columns result identical, floats by the same zmij),
+/// but `stabsweep summarize` of that result took 1.44 s of CPU against 1.06 s and 1.68 s
+/// against 1.17 s of wall time (medians of five paired runs): polars is built at opt-level 1
+/// (Cargo.toml), its serializers are called per field, and it formats every float again
+/// where this writer copies a repeated value's text (the axis columns).
 fn csv_text(batch: &RecordBatch, header: bool) -> Result<Vec<Vec<u8>>> {
     const BLOCK: usize = 16_384;
     let n = batch.num_rows();
