@@ -59,9 +59,6 @@ pub enum Error {
     /// The run was interrupted (Ctrl-C) before it finished.
     #[error("interrupted")]
     Interrupted,
-    /// Transitional: the string errors of the runner and the summaries' sink.
-    #[error("{0}")]
-    Domain(String),
 }
 
 impl From<stabsweep_model::Error> for Error {

@@ -5,10 +5,10 @@
 //! Why: the crate's byte-stream-split encoder copies the values into a buffer that grows by
 //! doubling, splits that buffer into its eight byte streams one byte at a time, and takes
 //! min and max in a pass of its own: 10 % of a run with the default columns, 14 % with every
-//! column (perf, sixth session). Here a column keeps slices of the batches' own value buffers
+//! column (perf, 2026-12-18). Here a column keeps slices of the batches' own value buffers
 //! until its page is encoded (no copy), takes min, max and the NaN count in eight lanes as the
 //! values arrive, splits the streams eight values at a time with an 8×8 byte transpose, and
-//! one zstd context serves every column (about 6 % of an all-columns run, seventh session).
+//! one zstd context serves every column (about 6 % of an all-columns run, 2026-12-18).
 //!
 //! The file is the Parquet the crate writes, in what readers rely on: the same schema and
 //! Arrow metadata (the writer is made by `ArrowWriter` and taken apart), version-1 data pages

@@ -383,7 +383,7 @@ pub fn sample_cost(
     blocks: u64,
     block_len: u64,
 ) -> Result<SampleCost> {
-    let cols = columns(study).map_err(Error::Domain)?;
+    let cols = columns(study).map_err(Error::Study)?;
     let schema = arrow_schema(&cols, HashMap::new());
     let props = writer_props(&cols, Vec::new(), study.chunk_size as usize);
     let warnings = cols.iter().any(|c| c.name == "warnings");
@@ -391,8 +391,14 @@ pub fn sample_cost(
     let block_len = block_len.clamp(1, n.max(1));
     let blocks = blocks.clamp(1, (n / block_len).max(1));
     let threads = rayon::current_num_threads().clamp(1, blocks as usize);
-    let encoding =
-        |e: parquet::errors::ParquetError| Error::Domain(format!("sample encoding: {e}"));
+    let sample_batch = |source| Error::Arrow {
+        context: "sample rows".into(),
+        source,
+    };
+    let encoding = |source| Error::Parquet {
+        context: "sample encoding".into(),
+        source,
+    };
     // Evaluates `cases` into a fresh in-memory part file; returns the number failed, the
     // bytes of the row groups and those of the rest of the file (header and footer).
     let encode = |cases: &mut dyn Iterator<Item = u64>| -> Result<(u64, u64, u64)> {
@@ -404,7 +410,7 @@ pub fn sample_cost(
             study.partition_by,
             batch_rows(cols.len()),
         )
-        .map_err(Error::Domain)?;
+        .map_err(Error::Study)?;
         let mut writer =
             part_writer(Vec::new(), schema.clone(), props.clone()).map_err(encoding)?;
         let mut failed = 0;
@@ -414,12 +420,12 @@ pub fn sample_cost(
             let status = w.collect(study, case, set, warnings, &mut rows, &mut axis_values);
             failed += u64::from(status == "error" || status == "out_of_range");
             if rows.len() >= batch_rows(cols.len()) {
-                let batch = rows.finish().map_err(|e| Error::Domain(e.to_string()))?;
+                let batch = rows.finish().map_err(sample_batch)?;
                 writer.write(&batch).map_err(encoding)?;
             }
         }
         if !rows.is_empty() {
-            let batch = rows.finish().map_err(|e| Error::Domain(e.to_string()))?;
+            let batch = rows.finish().map_err(sample_batch)?;
             writer.write(&batch).map_err(encoding)?;
         }
         let meta = writer.finish().map_err(encoding)?;
@@ -492,7 +498,7 @@ impl Part {
             sh.study.partition_by,
             batch_rows(sh.cols.len()),
         )
-        .map_err(Error::Domain)?;
+        .map_err(Error::Study)?;
         let mut part = Part {
             rows,
             writer: None,
@@ -527,10 +533,10 @@ impl Part {
         if self.rows.is_empty() {
             return Ok(());
         }
-        let batch = self
-            .rows
-            .finish()
-            .map_err(|e| Error::Domain(format!("building {}: {e}", self.path.display())))?;
+        let batch = self.rows.finish().map_err(|source| Error::Arrow {
+            context: format!("building {}", self.path.display()),
+            source,
+        })?;
         self.written += batch.num_rows() as u64;
         match &mut self.writer {
             Some(w) => {
@@ -599,7 +605,7 @@ fn compute_chunk(sh: &Shared, chunk: u64, hold: bool) -> Result<ComputedChunk> {
     let mut axis_values: Vec<&AxisValue> = Vec::with_capacity(study.axes.len());
     for case in first..last {
         if sh.stop.load(Ordering::Relaxed) {
-            return Err(Error::Domain("interrupted".into()));
+            return Err(Error::Interrupted);
         }
         let set = w.set_case(study, case);
         let key = study.partition_by.map_or(0, |p| w.idx[p]);
@@ -675,11 +681,11 @@ fn close_chunk(sh: &Shared, c: ComputedChunk) -> Result<ChunkRecord> {
 }
 
 /// zstd level of the pages the part writer encodes itself (floats, levels, texts). For the
-/// float pages, level −1, zstd's first fast level, against the properties' level 1 (eighth
-/// session, 300,000 cases, one thread, medians of five): with every column 1.81 s of CPU
+/// float pages, level −1, zstd's first fast level, against the properties' level 1 (2026-12-18,
+/// 556b78e, 300,000 cases, one thread, medians of five): with every column 1.81 s of CPU
 /// against 1.90 s and 207.1 against 207.5 MB; with the default columns 0.82 against 0.83 s
 /// and 41.93 against 41.98 MB. Levels −2 and −4 were no faster and gave larger files. The
-/// text pages at level 1 instead (fourteenth session) took 0.28 % more instructions with every
+/// text pages at level 1 instead (2026-12-21, 069b071) took 0.28 % more instructions with every
 /// column for files 0.06 % smaller.
 pub const PAGE_ZSTD_LEVEL: i32 = -1;
 
@@ -693,8 +699,10 @@ pub fn part_writer<W: std::io::Write + Send>(
     PartWriter::try_new(sink, schema, props)?.with_page_zstd_level(PAGE_ZSTD_LEVEL)
 }
 
-/// Writer settings chosen by measurement (`../shared/notes/rust-stack.md`): zstd level 1
-/// (the pages the part writer encodes at [`PAGE_ZSTD_LEVEL`], set by [`part_writer`]), byte-stream-split for
+/// Writer settings chosen by measurement (5 M rows × 40 float columns: 1,280 MiB with zstd 1,
+/// 774 MiB with zstd 1 and byte-stream split without dictionaries, 1,527 MiB uncompressed;
+/// zstd 3 gave no smaller file, at three quarters of the speed): zstd level 1 (the pages the
+/// part writer encodes at [`PAGE_ZSTD_LEVEL`], set by [`part_writer`]), byte-stream-split for
 /// floats and delta coding for `case_id` and the levels, dictionaries off for those, row groups
 /// of about 4 M values (at most 65,536 rows), chunk statistics on.
 pub fn writer_props(
@@ -723,11 +731,11 @@ pub fn writer_props(
     for c in cols {
         let encoding = match c.data_type {
             // The levels (1–4) repeat from row to row: delta-coded their miniblocks are a few
-            // bits wide, without the dictionary encoder's hash of every value (ninth session:
+            // bits wide, without the dictionary encoder's hash of every value (2026-12-20:
             // 0.6 % of a default-columns run's instructions, files 0.05 % larger). Written
             // plain they took 1.2 % fewer instructions still, but the crate's plain encoder
             // holds a row group's values per column: 8 MiB more peak RSS at 1 M cases
-            // (eleventh session, 83 against 75 MiB). Their pages are encoded by the part
+            // (2026-12-20, 83 against 75 MiB). Their pages are encoded by the part
             // writer itself (`part_writer::SmallIntChunk`), not by the crate.
             arrow_schema::DataType::UInt8 => Encoding::DELTA_BINARY_PACKED,
             arrow_schema::DataType::Float64 => Encoding::BYTE_STREAM_SPLIT,
@@ -752,14 +760,14 @@ pub fn run(
     let t0 = Instant::now();
     if opts.time_write {
         // Before anything in the output folder is touched (or removed by --force).
-        let cols = columns(study).map_err(Error::Domain)?;
+        let cols = columns(study).map_err(Error::Study)?;
         let cases = study.case_count().div_ceil(opts.shard.1.max(1));
         check_table_fits(&arrow_schema(&cols, HashMap::new()), cases)?;
     }
     let marker = StudyMarker::new(study, study_text, aircraft_text);
     let folder = Folder::open_for_run(opts, &marker)?;
 
-    let cols = columns(study).map_err(Error::Domain)?;
+    let cols = columns(study).map_err(Error::Study)?;
     let pairs = [
         ("stabsweep.study", study.name.clone()),
         ("stabsweep.study_hash", marker.hash.clone()),
@@ -801,8 +809,7 @@ pub fn run(
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::Domain(format!("thread pool: {e}")))?;
+        .build()?;
 
     let finished = AtomicBool::new(false);
     let results: Result<(Vec<ChunkRecord>, Option<Phases>)> = std::thread::scope(|scope| {
@@ -896,7 +903,7 @@ fn check_table_fits(schema: &arrow_schema::Schema, cases: u64) -> Result<()> {
         Some(kib * 1024.0)
     });
     match available {
-        Some(avail) if needed > avail / 2.0 => Err(Error::Domain(format!(
+        Some(avail) if needed > avail / 2.0 => Err(Error::Study(format!(
             "--time-write holds the whole table in memory: about {:.1} GiB for {cases} cases, \
              more than half of the {:.1} GiB available; run it on fewer cases (e.g. \
              studies/bench_1m.toml) or without --time-write",

@@ -23,8 +23,12 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-fn domain(e: impl std::fmt::Display) -> Error {
-    Error::Domain(e.to_string())
+/// The error of writing summary `name`'s Parquet file.
+fn parquet(name: &str) -> impl FnOnce(parquet::errors::ParquetError) -> Error + '_ {
+    move |source| Error::Parquet {
+        context: format!("summary `{name}`"),
+        source,
+    }
 }
 
 /// (unit, description, equation) of a summary column.
@@ -213,7 +217,7 @@ impl Meanings {
         let mut all = study.clone();
         all.columns = crate::study::spec::ColumnChoice::All;
         all.partition_by = None;
-        for c in crate::study::columns::columns(&all).map_err(Error::Domain)? {
+        for c in crate::study::columns::columns(&all).map_err(Error::Study)? {
             table.insert(c.name, (c.unit, c.description, c.equation));
         }
         for (name, unit, desc, eq) in SUMMARY_COLUMNS {
@@ -316,7 +320,7 @@ impl SummaryWriter {
             for c in df.columns() {
                 let name = c.name().as_str();
                 let (unit, description, equation) = self.meanings.of(name).ok_or_else(|| {
-                    Error::Domain(format!(
+                    Error::Study(format!(
                         "summary `{}`: column `{name}` has no unit and description",
                         self.name
                     ))
@@ -339,7 +343,9 @@ impl SummaryWriter {
             // byte-stream split (20 % smaller here) is decoded by polars value by value, the
             // largest cost of reading the results (profile of design_space's summaries).
             let mut props = WriterProperties::builder()
-                .set_compression(Compression::ZSTD(ZstdLevel::try_new(1).map_err(domain)?))
+                .set_compression(Compression::ZSTD(
+                    ZstdLevel::try_new(1).map_err(parquet(&self.name))?,
+                ))
                 .set_statistics_enabled(EnabledStatistics::Chunk);
             for f in schema.fields() {
                 if f.data_type() == &ArrowType::Float64 {
@@ -359,7 +365,7 @@ impl SummaryWriter {
             let f = std::fs::File::create(path).map_err(io(path))?;
             self.parquet = Some(
                 ArrowWriter::try_new(FooterSink::new(f), schema.clone(), Some(props))
-                    .map_err(domain)?,
+                    .map_err(parquet(&self.name))?,
             );
             self.schema = Some(schema);
         }
@@ -372,12 +378,15 @@ impl SummaryWriter {
             .iter()
             .map(|c| to_arrow(c.as_materialized_series()))
             .collect::<Result<Vec<ArrayRef>>>()?;
-        let batch = RecordBatch::try_new(schema, arrays).map_err(domain)?;
+        let batch = RecordBatch::try_new(schema, arrays).map_err(|source| Error::Arrow {
+            context: format!("summary `{}`", self.name),
+            source,
+        })?;
         // Parquet encoding and CSV formatting run side by side.
         let header = self.rows == 0;
         let (parquet, csv) = rayon::join(
             || match self.parquet.as_mut() {
-                Some(w) => w.write(&batch).map_err(domain),
+                Some(w) => w.write(&batch).map_err(parquet(&self.name)),
                 None => Ok(()),
             },
             || csv_text(&batch, header),
@@ -401,7 +410,7 @@ impl SummaryWriter {
     pub fn finish(mut self) -> Result<Vec<PathBuf>> {
         self.csv.flush().map_err(io(&self.paths[1].0))?;
         if let Some(w) = self.parquet.take() {
-            close_arrow_writer(w).map_err(domain)?;
+            close_arrow_writer(w).map_err(parquet(&self.name))?;
         }
         if self.schema.is_none() {
             for (tmp, _) in &self.paths {
@@ -596,7 +605,7 @@ impl<'a> CsvColumn<'a> {
         fn down<T: 'static>(a: &dyn Array) -> Result<&T> {
             a.as_any()
                 .downcast_ref::<T>()
-                .ok_or_else(|| Error::Domain("summary column of unexpected type".into()))
+                .ok_or_else(|| Error::Study("summary column of unexpected type".into()))
         }
         Ok(match a.data_type() {
             ArrowType::Float64 => CsvColumn::F64(down(a)?),
@@ -608,7 +617,7 @@ impl<'a> CsvColumn<'a> {
             ArrowType::Boolean => CsvColumn::Bool(down(a)?),
             ArrowType::Utf8 => CsvColumn::Text(down(a)?),
             other => {
-                return Err(Error::Domain(format!(
+                return Err(Error::Study(format!(
                     "summary column type {other} not supported in CSV"
                 )));
             }
@@ -731,7 +740,7 @@ fn arrow_type(dt: &DataType) -> Result<ArrowType> {
         DataType::Boolean => ArrowType::Boolean,
         DataType::String => ArrowType::Utf8,
         other => {
-            return Err(Error::Domain(format!(
+            return Err(Error::Study(format!(
                 "summary column type {other} not supported"
             )));
         }
@@ -741,7 +750,7 @@ fn arrow_type(dt: &DataType) -> Result<ArrowType> {
 fn to_arrow(s: &polars::prelude::Series) -> Result<ArrayRef> {
     Ok(match s.dtype() {
         DataType::Float64 => {
-            let ca = s.f64().map_err(domain)?.rechunk();
+            let ca = s.f64()?.rechunk();
             match ca.cont_slice() {
                 // Without nulls the values are copied as one slice.
                 Ok(values) => Arc::new(Float64Array::from(values.to_vec())),
@@ -749,18 +758,18 @@ fn to_arrow(s: &polars::prelude::Series) -> Result<ArrayRef> {
             }
         }
         DataType::Float32 => {
-            let c = s.cast(&DataType::Float64).map_err(domain)?;
-            Arc::new(c.f64().map_err(domain)?.iter().collect::<Float64Array>())
+            let c = s.cast(&DataType::Float64)?;
+            Arc::new(c.f64()?.iter().collect::<Float64Array>())
         }
-        DataType::UInt8 => Arc::new(s.u8().map_err(domain)?.iter().collect::<UInt8Array>()),
-        DataType::UInt32 => Arc::new(s.u32().map_err(domain)?.iter().collect::<UInt32Array>()),
-        DataType::UInt64 => Arc::new(s.u64().map_err(domain)?.iter().collect::<UInt64Array>()),
-        DataType::Int32 => Arc::new(s.i32().map_err(domain)?.iter().collect::<Int32Array>()),
-        DataType::Int64 => Arc::new(s.i64().map_err(domain)?.iter().collect::<Int64Array>()),
-        DataType::Boolean => Arc::new(s.bool().map_err(domain)?.iter().collect::<BooleanArray>()),
-        DataType::String => Arc::new(s.str().map_err(domain)?.iter().collect::<StringArray>()),
+        DataType::UInt8 => Arc::new(s.u8()?.iter().collect::<UInt8Array>()),
+        DataType::UInt32 => Arc::new(s.u32()?.iter().collect::<UInt32Array>()),
+        DataType::UInt64 => Arc::new(s.u64()?.iter().collect::<UInt64Array>()),
+        DataType::Int32 => Arc::new(s.i32()?.iter().collect::<Int32Array>()),
+        DataType::Int64 => Arc::new(s.i64()?.iter().collect::<Int64Array>()),
+        DataType::Boolean => Arc::new(s.bool()?.iter().collect::<BooleanArray>()),
+        DataType::String => Arc::new(s.str()?.iter().collect::<StringArray>()),
         other => {
-            return Err(Error::Domain(format!(
+            return Err(Error::Study(format!(
                 "summary column type {other} not supported"
             )));
         }
