@@ -145,15 +145,15 @@ fn num(v: &toml::Value) -> Option<f64> {
     v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
-/// Expands `linspace`/`range`/`logspace`/`values` of one axis.
-fn expand(kind: &str, v: &toml::Value) -> std::result::Result<Vec<toml::Value>, String> {
-    if kind == "values" {
-        let a = v.as_array().ok_or("`values` must be a list")?;
-        if a.is_empty() {
-            return Err("`values` must not be empty".into());
-        }
-        return Ok(a.clone());
-    }
+/// Values one axis may have: far beyond any design grid, and few enough that an axis is
+/// expanded in well under a second and 100 MB.
+pub const MAX_AXIS_VALUES: u64 = 1_000_000;
+
+/// Cases one study may have (split larger grids into shards or studies).
+pub const MAX_CASES: u64 = 10_000_000_000;
+
+/// The three numbers of a `linspace`/`range`/`logspace` axis.
+fn three_numbers(kind: &str, v: &toml::Value) -> std::result::Result<[f64; 3], String> {
     let a = v
         .as_array()
         .ok_or_else(|| format!("`{kind}` must be a list of three numbers"))?;
@@ -163,51 +163,78 @@ fn expand(kind: &str, v: &toml::Value) -> std::result::Result<Vec<toml::Value>, 
             "`{kind}` must be three finite numbers, e.g. {kind} = [0.1, 0.5, 9]"
         ));
     }
-    let count = |n: f64| -> std::result::Result<usize, String> {
-        if n.fract() != 0.0 || !(1.0..=1e8).contains(&n) {
-            Err(format!(
-                "`{kind}`: the count {n} must be a whole number between 1 and 1e8"
-            ))
-        } else {
-            Ok(n as usize)
+    Ok([xs[0], xs[1], xs[2]])
+}
+
+/// How many values `linspace`/`range`/`logspace`/`values` of one axis give, from the spec
+/// alone (nothing is expanded): at least 1 and at most [`MAX_AXIS_VALUES`].
+fn axis_count(kind: &str, v: &toml::Value) -> std::result::Result<u64, String> {
+    let too_many =
+        |n: String| format!("`{kind}` gives {n} values: at most {MAX_AXIS_VALUES} an axis");
+    if kind == "values" {
+        let a = v.as_array().ok_or("`values` must be a list")?;
+        if a.is_empty() {
+            return Err("`values` must not be empty".into());
         }
-    };
-    let out: Vec<f64> = match kind {
-        "linspace" => {
-            let n = count(xs[2])?;
-            (0..n)
-                .map(|i| {
-                    if n == 1 {
-                        xs[0]
-                    } else {
-                        xs[0] + (xs[1] - xs[0]) * i as f64 / (n - 1) as f64
-                    }
-                })
-                .collect()
-        }
-        "logspace" => {
-            let n = count(xs[2])?;
-            (0..n)
-                .map(|i| {
-                    10f64.powf(if n == 1 {
-                        xs[0]
-                    } else {
-                        xs[0] + (xs[1] - xs[0]) * i as f64 / (n - 1) as f64
-                    })
-                })
-                .collect()
-        }
+        return match a.len() as u64 {
+            n if n > MAX_AXIS_VALUES => Err(too_many(n.to_string())),
+            n => Ok(n),
+        };
+    }
+    let [start, stop, third] = three_numbers(kind, v)?;
+    let n = match kind {
         "range" => {
-            let (start, stop, step) = (xs[0], xs[1], xs[2]);
+            let step = third;
             if step == 0.0 || (stop - start) * step < 0.0 {
                 return Err(format!(
                     "`range`: step {step} does not lead from {start} to {stop}"
                 ));
             }
-            let n = ((stop - start) / step + 1e-9).floor() as usize + 1;
-            if n > 100_000_000 {
-                return Err("`range` gives more than 1e8 values".into());
+            ((stop - start) / step + 1e-9).floor() + 1.0
+        }
+        _ => {
+            if third.fract() != 0.0 || third < 1.0 {
+                return Err(format!(
+                    "`{kind}`: the count {third} must be a whole number between 1 and {MAX_AXIS_VALUES}"
+                ));
             }
+            third
+        }
+    };
+    if n > MAX_AXIS_VALUES as f64 {
+        return Err(too_many(n.to_string()));
+    }
+    Ok(n as u64)
+}
+
+/// Expands `linspace`/`range`/`logspace`/`values` of one axis ([`axis_count`] values).
+fn expand(kind: &str, v: &toml::Value) -> std::result::Result<Vec<toml::Value>, String> {
+    let n = axis_count(kind, v)? as usize;
+    if kind == "values" {
+        return Ok(v.as_array().cloned().unwrap_or_default());
+    }
+    let xs = three_numbers(kind, v)?;
+    let out: Vec<f64> = match kind {
+        "linspace" => (0..n)
+            .map(|i| {
+                if n == 1 {
+                    xs[0]
+                } else {
+                    xs[0] + (xs[1] - xs[0]) * i as f64 / (n - 1) as f64
+                }
+            })
+            .collect(),
+        "logspace" => (0..n)
+            .map(|i| {
+                10f64.powf(if n == 1 {
+                    xs[0]
+                } else {
+                    xs[0] + (xs[1] - xs[0]) * i as f64 / (n - 1) as f64
+                })
+            })
+            .collect(),
+        "range" => {
+            let (start, step) = (xs[0], xs[2]);
             (0..n).map(|i| start + step * i as f64).collect()
         }
         _ => unreachable!("kind checked by the caller"),
@@ -395,6 +422,12 @@ impl Study {
                 Vec::new()
             }
         };
+        // The study's size from the axes' counts, before any axis is expanded, so that a study
+        // of too many cases is refused before its axes take the memory: the product of the
+        // grid's dimensions (a zip group is one), in checked arithmetic.
+        let mut zip_counts: BTreeMap<String, u64> = BTreeMap::new();
+        let mut cases: Option<u64> = Some(1);
+        let mut cases_approx = 1.0f64;
         for (i, item) in list.iter().enumerate() {
             let key = |k: &str| format!("axis[{i}].{k}");
             let Some(t) = item.as_table() else { continue };
@@ -461,6 +494,25 @@ impl Study {
                     "path",
                     "give exactly one of `values`, `linspace`, `range`, `logspace`".into(),
                 );
+                continue;
+            }
+            let count = match axis_count(kinds[0], &t[kinds[0]]) {
+                Ok(n) => n,
+                Err(m) => {
+                    push(&mut cx, kinds[0], m);
+                    continue;
+                }
+            };
+            let new_dimension = match t.get("zip").and_then(|v| v.as_str()) {
+                Some(z) => zip_counts.insert(z.to_string(), count).is_none(),
+                None => true,
+            };
+            if new_dimension {
+                cases = cases.and_then(|c| c.checked_mul(count));
+                cases_approx *= count as f64;
+            }
+            if cases.is_none_or(|c| c > MAX_CASES) {
+                // Reported once, after the loop; this axis and the rest are not expanded.
                 continue;
             }
             let raw = match expand(kinds[0], &t[kinds[0]]) {
@@ -596,14 +648,15 @@ impl Study {
                 .div_ceil(1024)
                 * 1024;
         }
-        if study.case_count() > 10_000_000_000 {
+        if cases.is_none_or(|c| c > MAX_CASES) {
+            let n = match cases {
+                Some(c) => c.to_string(),
+                None => format!("about {cases_approx:.3e}"),
+            };
             cx.err(
                 "axis",
                 None,
-                format!(
-                    "{} cases: at most 1e10 per study (split it into shards or studies)",
-                    study.case_count()
-                ),
+                format!("{n} cases: at most 1e10 per study (split it into shards or studies)"),
             );
         }
         if cx.issues.is_empty() {
@@ -808,6 +861,88 @@ values = [1]
         let bad = OK.replace("linspace = [0.1, 0.4, 4]", "linspace = [0.1, 3.0, 4]");
         let e = Study::parse(&bad, "t.toml").unwrap_err().to_string();
         assert!(e.contains("t.toml:11: `axis[0].linspace`: 2.033333333333333 is out of range for `cg.x_over_mac`; allowed -0.5 ≤ value ≤ 1.5"), "{e}");
+    }
+
+    /// A study of `axes` (path, `linspace` count, zip group) over the A300.
+    fn grid(axes: &[(&str, u64, Option<&str>)]) -> String {
+        let mut t = String::from("[study]\nname = \"g\"\naircraft = \"aircraft/a300.toml\"\n");
+        for (path, n, zip) in axes {
+            t.push_str(&format!(
+                "[[axis]]\npath = \"{path}\"\nlinspace = [0.1, 0.2, {n}]\n"
+            ));
+            if let Some(z) = zip {
+                t.push_str(&format!("zip = \"{z}\"\n"));
+            }
+        }
+        t
+    }
+
+    const PATHS: [&str; 5] = [
+        "cg.x_over_mac",
+        "horizontal_tail.volume_ratio",
+        "vertical_tail.volume_ratio",
+        "wing.dihedral_deg",
+        "flight.climb_angle_deg",
+    ];
+
+    #[test]
+    fn the_case_count_is_checked_before_any_axis_is_expanded() {
+        // Five axes whose counts multiply to 2^64 + 418 (the count used to wrap to 418).
+        let counts = [434u64, 574_069, 1_669, 5_821, 7_621];
+        let wrapped = counts.iter().fold(1u64, |p, &c| p.wrapping_mul(c));
+        assert_eq!(wrapped, 418);
+        let axes: Vec<_> = PATHS
+            .iter()
+            .zip(counts)
+            .map(|(p, n)| (*p, n, None))
+            .collect();
+        let e = Study::parse(&grid(&axes), "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cases: at most 1e10 per study"), "{e}");
+        assert!(e.contains("about 1.845e19 cases"), "{e}");
+        // Four axes of 65,536 values: 2^64, which wrapped to 0.
+        let axes: Vec<_> = PATHS[..4].iter().map(|p| (*p, 65_536, None)).collect();
+        let e = Study::parse(&grid(&axes), "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cases: at most 1e10 per study"), "{e}");
+        // Just above the limit, exactly: 1e10 + 1e5 cases, named.
+        let axes = [(PATHS[0], 100_001, None), (PATHS[1], 100_000, None)];
+        let e = Study::parse(&grid(&axes), "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("10000100000 cases: at most 1e10 per study"),
+            "{e}"
+        );
+        // A zip group is one dimension: two zipped axes of 100,000 and one of 100,000 are 1e10.
+        let axes = [
+            (PATHS[0], 100_000, Some("z")),
+            (PATHS[1], 100_000, Some("z")),
+            (PATHS[2], 100_000, None),
+        ];
+        let study = Study::parse(&grid(&axes), "g.toml").unwrap();
+        assert_eq!(study.case_count(), MAX_CASES);
+    }
+
+    #[test]
+    fn an_axis_of_more_than_a_million_values_is_refused_before_it_is_expanded() {
+        // Two axes of 1e8 values took 7.8 GB before they were refused.
+        let axes = [(PATHS[0], 100_000_000, None), (PATHS[1], 100_000_000, None)];
+        let e = Study::parse(&grid(&axes), "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(
+                "`axis[0].linspace`: `linspace` gives 100000000 values: at most 1000000 an axis"
+            ),
+            "{e}"
+        );
+        assert!(e.contains("`axis[1].linspace`"), "{e}");
+        let range = "[study]\nname = \"g\"\naircraft = \"aircraft/a300.toml\"\n[[axis]]\npath = \"cg.x_over_mac\"\nrange = [0.0, 1.0, 1e-9]\n";
+        let e = Study::parse(range, "g.toml").unwrap_err().to_string();
+        assert!(e.contains("at most 1000000 an axis"), "{e}");
     }
 
     #[test]
