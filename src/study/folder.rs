@@ -491,24 +491,90 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// Removes what a previous run left: part files, markers and the manifest (nothing else).
+/// `--force`: removes what an earlier run of stabsweep wrote in `out`, and nothing else. Only
+/// a folder with stabsweep's study marker is cleared (a non-empty folder without one is
+/// refused), and only the files stabsweep names: the marker and the manifest, the chunk
+/// records in `_chunks/`, the part files (`part-*.parquet`, `.part-*.tmp`) in `results/` and
+/// its partition folders (`<column>=<value>/`), and the summaries' files and pictures in
+/// `summaries/`; folders left empty go too. Anything else stays where it is.
 fn remove_outputs(out: &Path) -> Result<()> {
     let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    let names: Vec<String> = entries
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    let marker = out.join("_study.json");
+    let is_ours = std::fs::read_to_string(&marker)
+        .ok()
+        .and_then(|t| serde_json::from_str::<StudyMarker>(&t).ok())
+        .is_some();
+    if !is_ours {
+        if names.is_empty() {
+            return Ok(());
+        }
+        return Err(Error::Folder(format!(
+            "{} is not empty and has no study marker (_study.json) of stabsweep: --force clears only \
+             folders stabsweep wrote; choose another --out or empty it",
+            out.display()
+        )));
+    }
+    let part_file = |name: &str| {
+        (name.starts_with("part-") && name.ends_with(".parquet"))
+            || (name.starts_with(".part-") && name.ends_with(".tmp"))
+    };
+    remove_named(&out.join("results"), &|name, is_dir| {
+        if is_dir {
+            name.contains('=')
+        } else {
+            part_file(name)
+        }
+    })?;
+    remove_named(&out.join("_chunks"), &|name, is_dir| {
+        !is_dir && (name.ends_with(".json") || name.ends_with(".tmp"))
+    })?;
+    let summary_file = |name: &str| {
+        [".parquet", ".csv", ".png", ".svg", ".tmp"]
+            .iter()
+            .any(|ext| name.ends_with(ext))
+    };
+    remove_named(&out.join("summaries"), &|name, is_dir| {
+        !is_dir && summary_file(name)
+    })?;
+    for name in names {
+        let own = name == "manifest.json"
+            || name == "_study.json"
+            || (name.starts_with('.') && name.ends_with(".tmp"));
+        let p = out.join(&name);
+        if own && p.is_file() {
+            std::fs::remove_file(&p).map_err(io(&p))?;
+        }
+    }
+    Ok(())
+}
+
+/// Removes the files of `dir` that `ours(name, is_dir)` names, descending into the folders it
+/// names; then `dir` itself if it is left empty. A missing `dir` is nothing to do.
+fn remove_named(dir: &Path, ours: &dyn Fn(&str, bool) -> bool) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
         return Ok(());
     };
     for e in entries.flatten() {
         let p = e.path();
         let name = e.file_name().to_string_lossy().to_string();
-        let ours_dir = name == "_chunks" || name == "results";
-        let ours_file = name == "manifest.json"
-            || name == "_study.json"
-            || (name.starts_with("part-") || name.starts_with(".part-"))
-                && (name.ends_with(".parquet") || name.ends_with(".tmp"));
-        if p.is_dir() && ours_dir {
-            std::fs::remove_dir_all(&p).map_err(io(&p))?;
-        } else if p.is_file() && ours_file {
+        let is_dir = p.is_dir();
+        if !ours(&name, is_dir) {
+            continue;
+        }
+        if is_dir {
+            remove_named(&p, ours)?;
+        } else {
             std::fs::remove_file(&p).map_err(io(&p))?;
         }
     }
+    // Fails when something else is left in it: then it stays.
+    let _ = std::fs::remove_dir(dir);
     Ok(())
 }
 
@@ -552,6 +618,66 @@ mod tests {
 
     /// The files are written with their keys sorted, as they were when built as JSON maps
     /// (serde_json's map is sorted): the fields are declared in that order.
+    #[test]
+    fn force_clears_only_what_stabsweep_wrote() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        // A folder stabsweep did not make: refused, and nothing in it is touched.
+        std::fs::create_dir_all(out.join("results")).unwrap();
+        std::fs::write(out.join("results/notes.csv"), "keep").unwrap();
+        let e = remove_outputs(&out).unwrap_err().to_string();
+        assert!(e.contains("has no study marker"), "{e}");
+        assert_eq!(
+            std::fs::read_to_string(out.join("results/notes.csv")).unwrap(),
+            "keep"
+        );
+        // With stabsweep's marker: its files go, the user's stay.
+        let marker = StudyMarker::new(&study(), "study text", "aircraft text");
+        std::fs::write(
+            out.join("_study.json"),
+            serde_json::to_string(&marker).unwrap(),
+        )
+        .unwrap();
+        std::fs::write(out.join("manifest.json"), "{}").unwrap();
+        std::fs::write(out.join("mine.txt"), "keep").unwrap();
+        std::fs::create_dir_all(out.join("results/flight_speed=100/sub")).unwrap();
+        for f in [
+            "results/part-000000.parquet",
+            "results/.part-000001.parquet.tmp",
+            "results/flight_speed=100/part-000002.parquet",
+            "results/flight_speed=100/sub/other.parquet",
+        ] {
+            std::fs::write(out.join(f), "x").unwrap();
+        }
+        std::fs::create_dir_all(out.join("_chunks")).unwrap();
+        std::fs::write(out.join("_chunks/000000.json"), "{}").unwrap();
+        std::fs::create_dir_all(out.join("summaries")).unwrap();
+        std::fs::write(out.join("summaries/tail_sizing.csv"), "x").unwrap();
+        remove_outputs(&out).unwrap();
+        for gone in [
+            "_study.json",
+            "manifest.json",
+            "results/part-000000.parquet",
+            "results/.part-000001.parquet.tmp",
+            "results/flight_speed=100/part-000002.parquet",
+            "_chunks",
+            "summaries",
+        ] {
+            assert!(!out.join(gone).exists(), "{gone} should be removed");
+        }
+        for kept in [
+            "mine.txt",
+            "results/notes.csv",
+            "results/flight_speed=100/sub/other.parquet",
+        ] {
+            assert!(out.join(kept).exists(), "{kept} should stay");
+        }
+        // An empty folder without a marker is fine to run into.
+        let empty = dir.path().join("empty");
+        std::fs::create_dir_all(&empty).unwrap();
+        remove_outputs(&empty).unwrap();
+    }
+
     #[test]
     fn records_are_written_with_sorted_keys() {
         let study = study();
