@@ -154,6 +154,35 @@ fn summarize_all(out: &Path, only: Option<&str>) -> Result<Vec<PathBuf>> {
     Ok(written)
 }
 
+/// The results columns each summary of the results pass reads (beside `status` and the axes).
+const MAP_COLUMNS: &[&str] = &[
+    "croll_beta",
+    "cn_beta",
+    "spiral_criterion",
+    "spiral_time_to_double",
+    "dr_damping",
+    "spiral_level",
+    "dr_level",
+];
+const TAIL_COLUMNS: &[&str] = &[
+    "case_id",
+    "sh_over_s",
+    "sh_over_s_control_limit",
+    "static_margin",
+    "cg_forward_limit_mac",
+    "cg_aft_limit_mac",
+    "sh_over_s_min",
+];
+const HQ_COLUMNS: &[&str] = &[
+    "sp_level",
+    "ph_level",
+    "dr_level",
+    "roll_level",
+    "spiral_level",
+    "level_overall",
+];
+const BOUNDS_COLUMNS: &[&str] = &["case_id", "spiral_criterion", "dr_damping", "dr_omega0"];
+
 /// Partial tail-sizing rows held before they are merged.
 const TAIL_REDUCE_ROWS: usize = 800_000;
 
@@ -203,13 +232,39 @@ fn results_pass(
         }),
         _ => None,
     };
-    let do_tail = want("tail_sizing") && tail_spec.is_some();
+    // A summary needs its columns in the results; one the study does not write (a column list
+    // without them, `analyses` without the dynamics) is skipped with a line saying why.
+    let written: Vec<String> = crate::study::columns::columns(study)
+        .map_err(Error::Study)?
+        .into_iter()
+        .map(|c| c.name)
+        .collect();
+    let has_columns = |name: &str, cols: &[&str]| {
+        let missing: Vec<&str> = cols
+            .iter()
+            .copied()
+            .filter(|c| !written.iter().any(|w| w == c))
+            .collect();
+        if !missing.is_empty() {
+            eprintln!(
+                "summary `{name}` skipped: the study does not write {}",
+                missing
+                    .iter()
+                    .map(|c| format!("`{c}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        missing.is_empty()
+    };
+    let do_tail =
+        want("tail_sizing") && tail_spec.is_some() && has_columns("tail_sizing", TAIL_COLUMNS);
     if want("tail_sizing") && tail_spec.is_none() && !want("stability_map") {
         return Err(Error::Study(
             "tail_sizing needs a `cg.x_over_mac` axis and a horizontal-tail size axis".into(),
         ));
     }
-    let do_map = want("stability_map");
+    let do_map = want("stability_map") && has_columns("stability_map", MAP_COLUMNS);
     // Speed × altitude when the study has both axes, else its last and first axes.
     let hq_axes = (axes.len() >= 2).then(|| {
         let pick = |p: &str| study.axes.iter().find(|a| a.path == p).map(|a| a.column());
@@ -218,8 +273,10 @@ fn results_pass(
             _ => (axes[axes.len() - 1].clone(), axes[0].clone()),
         }
     });
-    let do_hq = want("hq_envelope") && hq_axes.is_some();
-    let do_bounds = want("stability_boundaries") && !super::boundaries::line_axes(study).is_empty();
+    let do_hq = want("hq_envelope") && hq_axes.is_some() && has_columns("hq_envelope", HQ_COLUMNS);
+    let do_bounds = want("stability_boundaries")
+        && !super::boundaries::line_axes(study).is_empty()
+        && has_columns("stability_boundaries", BOUNDS_COLUMNS);
     if !(do_tail || do_map || do_hq || do_bounds) {
         return Ok(Vec::new());
     }
@@ -227,40 +284,15 @@ fn results_pass(
     // The columns read from each file.
     let mut needed: Vec<&str> = vec!["status"];
     needed.extend(axes.iter().map(String::as_str));
-    if do_map {
-        needed.extend([
-            "croll_beta",
-            "cn_beta",
-            "spiral_criterion",
-            "spiral_time_to_double",
-            "dr_damping",
-            "spiral_level",
-            "dr_level",
-        ]);
-    }
-    if do_tail {
-        needed.extend([
-            "case_id",
-            "sh_over_s",
-            "sh_over_s_control_limit",
-            "static_margin",
-            "cg_forward_limit_mac",
-            "cg_aft_limit_mac",
-            "sh_over_s_min",
-        ]);
-    }
-    if do_hq {
-        needed.extend([
-            "sp_level",
-            "ph_level",
-            "dr_level",
-            "roll_level",
-            "spiral_level",
-            "level_overall",
-        ]);
-    }
-    if do_bounds {
-        needed.extend(["case_id", "spiral_criterion", "dr_damping", "dr_omega0"]);
+    for (on, cols) in [
+        (do_map, MAP_COLUMNS),
+        (do_tail, TAIL_COLUMNS),
+        (do_hq, HQ_COLUMNS),
+        (do_bounds, BOUNDS_COLUMNS),
+    ] {
+        if on {
+            needed.extend(cols);
+        }
     }
     let mut seen = std::collections::HashSet::new();
     needed.retain(|c| seen.insert(*c));

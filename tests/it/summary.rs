@@ -601,3 +601,64 @@ fn results_reader_equals_polars_scan() {
         stabsweep::summary::tables::read_file(&files[0].0, &files[0].1, &["no_such"]).unwrap_err();
     assert!(err.contains("no_such"), "{err}");
 }
+
+/// A study that does not write a summary's columns (its analyses or its column list leave them
+/// out) runs to the end with exit 0; each such summary is skipped with a line naming it and
+/// the columns it lacks, and the others are written. Both studies failed after writing their
+/// results before ("column `dr_damping` not found", "column `spiral_level` not found").
+#[test]
+fn summaries_without_their_columns_are_skipped_with_a_line() {
+    let dir = temp_dir("skip");
+    let grid = "[[axis]]\npath = \"cg.x_over_mac\"\nlinspace = [0.1, 0.4, 4]\n\
+                [[axis]]\npath = \"horizontal_tail.volume_ratio\"\nlinspace = [0.6, 1.2, 3]\n\
+                [[axis]]\npath = \"flight.speed\"\nvalues = [120.0, 160.0]\n";
+    for (name, choice, skipped, written) in [
+        (
+            "static",
+            "analyses = [\"static\"]",
+            &["stability_map", "hq_envelope"][..],
+            &["tail_sizing"][..],
+        ),
+        (
+            "list",
+            "columns = [\"cn_beta\"]",
+            &["tail_sizing", "stability_map", "hq_envelope"][..],
+            &[][..],
+        ),
+    ] {
+        let study = dir.join(format!("{name}.toml"));
+        std::fs::write(
+            &study,
+            format!(
+                "[study]\nname = \"{name}\"\naircraft = \"aircraft/a300.toml\"\n{choice}\n{grid}"
+            ),
+        )
+        .unwrap();
+        let out = dir.join(name);
+        let r = stabsweep(&[
+            "run",
+            study.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(r.status.success(), "{name}: {err}");
+        for s in skipped {
+            assert!(
+                err.contains(&format!("summary `{s}` skipped: the study does not write")),
+                "{name}: {err}"
+            );
+            assert!(
+                !out.join(format!("summaries/{s}.parquet")).exists(),
+                "{name}: {s}"
+            );
+        }
+        for s in written {
+            assert!(
+                out.join(format!("summaries/{s}.parquet")).exists(),
+                "{name}: {s}"
+            );
+        }
+    }
+}
