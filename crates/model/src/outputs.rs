@@ -277,24 +277,14 @@ impl Field for Option<f64> {
     }
 }
 
-impl Field for Vec<&'static str> {
+/// A list of texts (`given_derivatives`, `warnings`).
+impl<T: AsRef<str> + 'static> Field for Vec<T> {
     const KIND: OutputKind = OutputKind::Text;
     fn read<R: 'static>(
         get: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
     ) -> Read<R> {
         Read::List(Box::new(move |r: &R, f: &mut dyn FnMut(&str)| {
-            get(r).iter().for_each(|s| f(s))
-        }))
-    }
-}
-
-impl Field for Vec<String> {
-    const KIND: OutputKind = OutputKind::Text;
-    fn read<R: 'static>(
-        get: impl for<'a> Fn(&'a R) -> &'a Self + Copy + Send + Sync + 'static,
-    ) -> Read<R> {
-        Read::List(Box::new(move |r: &R, f: &mut dyn FnMut(&str)| {
-            get(r).iter().for_each(|s| f(s))
+            get(r).iter().for_each(|s| f(s.as_ref()))
         }))
     }
 }
